@@ -1,0 +1,329 @@
+//! The description of a simulation case, as read from a case file (see
+//! `docs/case-format.md`). All defaults live in [`defaults`].
+//!
+//! These types only describe; [`crate::setup`] validates them and builds the particles.
+//! Unknown keys are rejected (`deny_unknown_fields`) so that a misspelt key never goes
+//! unnoticed.
+
+use crate::integrate::Scheme;
+use crate::kernel::KernelKind;
+use crate::math::{Coords, Real};
+use crate::physics::{DiffusionModel, LaminarModel};
+use serde::{Deserialize, Serialize};
+
+/// Every default value of a case, in one place.
+pub mod defaults {
+    use super::*;
+
+    /// Smoothing length factor h/dx when neither `h_factor` nor `smoothing` is given: the
+    /// paper's rule h = 0.92 √(Δx² + Δz²) = 0.92 √2 Δx.
+    pub const H_FACTOR_PAPER: Real = 0.92 * std::f64::consts::SQRT_2;
+    /// Polytropic index γ of the Tait equation (water and oil).
+    pub const GAMMA: Real = 7.0;
+    /// Gravity (m/s²).
+    pub const GRAVITY: Coords = [0.0, -9.81];
+    /// Monaghan artificial viscosity α.
+    pub const ARTIFICIAL_VISCOSITY: Real = 0.02;
+    /// Density diffusion coefficient δ.
+    pub const DIFFUSION_DELTA: Real = 0.1;
+    /// Shepard filter interval (steps), as in SPHysics.
+    pub const SHEPARD_EVERY: u32 = 30;
+    /// CFL number.
+    pub const CFL: Real = 0.2;
+    /// Euler step interval of the Verlet scheme (steps), as in DualSPHysics.
+    pub const VERLET_EULER_EVERY: u32 = 40;
+    /// The run stops as unstable when Δt falls below this fraction of the first step's Δt.
+    pub const DT_COLLAPSE_RATIO: Real = 1e-3;
+    /// Number of snapshots over the run when no output interval is given.
+    pub const SNAPSHOTS: Real = 50.0;
+    /// Diagnostics rows per snapshot when no diagnostics interval is given.
+    pub const DIAGNOSTICS_PER_SNAPSHOT: Real = 10.0;
+    /// Layers of boundary particles of a wall.
+    pub const WALL_LAYERS: u32 = 1;
+
+    pub(super) fn gamma() -> Real {
+        GAMMA
+    }
+    pub(super) fn gravity() -> Coords {
+        GRAVITY
+    }
+    pub(super) fn artificial_viscosity() -> Real {
+        ARTIFICIAL_VISCOSITY
+    }
+    pub(super) fn delta() -> Real {
+        DIFFUSION_DELTA
+    }
+    pub(super) fn shepard_every() -> u32 {
+        SHEPARD_EVERY
+    }
+    pub(super) fn cfl() -> Real {
+        CFL
+    }
+    pub(super) fn verlet_euler_every() -> u32 {
+        VERLET_EULER_EVERY
+    }
+    pub(super) fn dt_collapse_ratio() -> Real {
+        DT_COLLAPSE_RATIO
+    }
+    pub(super) fn wall_layers() -> u32 {
+        WALL_LAYERS
+    }
+    pub(super) fn yes() -> bool {
+        true
+    }
+}
+
+/// A whole case.
+#[derive(Clone, Debug, Serialize, Deserialize, PartialEq)]
+#[serde(deny_unknown_fields)]
+pub struct CaseSpec {
+    /// Case name (default: the file name without extension).
+    #[serde(default)]
+    pub name: Option<String>,
+    /// Free text.
+    #[serde(default)]
+    pub description: Option<String>,
+    /// The box particles must stay in.
+    pub domain: DomainSpec,
+    /// Particle spacing and smoothing length.
+    pub resolution: ResolutionSpec,
+    /// Smoothing kernel.
+    #[serde(default)]
+    pub kernel: KernelKind,
+    /// The fluids.
+    pub phases: Vec<PhaseSpec>,
+    /// Regions filled with fluid; a later region overrides an earlier one.
+    pub fluid: Vec<RegionSpec>,
+    /// Walls as polylines.
+    #[serde(default)]
+    pub walls: Vec<WallSpec>,
+    /// Physical models.
+    #[serde(default)]
+    pub physics: PhysicsSpec,
+    /// Time stepping.
+    pub time: TimeSpec,
+    /// Output.
+    #[serde(default)]
+    pub output: OutputSpec,
+}
+
+/// The simulation box (m). A particle leaving it stops the run.
+#[derive(Clone, Debug, Serialize, Deserialize, PartialEq)]
+#[serde(deny_unknown_fields)]
+pub struct DomainSpec {
+    /// Lower corner (m).
+    pub min: Coords,
+    /// Upper corner (m).
+    pub max: Coords,
+}
+
+/// Rule for the smoothing length.
+#[derive(Clone, Copy, Debug, Serialize, Deserialize, PartialEq, Eq)]
+#[serde(rename_all = "snake_case")]
+pub enum SmoothingRule {
+    /// The paper's h = 0.92 √(Δx² + Δz²).
+    Paper,
+}
+
+/// Particle spacing and smoothing length.
+#[derive(Clone, Debug, Serialize, Deserialize, PartialEq)]
+#[serde(deny_unknown_fields)]
+pub struct ResolutionSpec {
+    /// Initial particle spacing Δx (m).
+    pub dx: Real,
+    /// Smoothing length as a multiple of dx (h = h_factor · dx).
+    #[serde(default)]
+    pub h_factor: Option<Real>,
+    /// Smoothing length rule; the default when `h_factor` is absent.
+    #[serde(default)]
+    pub smoothing: Option<SmoothingRule>,
+}
+
+/// One fluid.
+#[derive(Clone, Debug, Serialize, Deserialize, PartialEq)]
+#[serde(deny_unknown_fields)]
+pub struct PhaseSpec {
+    /// Name, referred to by fluid regions.
+    pub name: String,
+    /// Reference density ρ0 (kg/m³).
+    pub rho0: Real,
+    /// Reference sound speed c0 (m/s); give this or `b`.
+    #[serde(default)]
+    pub c0: Option<Real>,
+    /// Tait stiffness B (Pa); give this or `c0`.
+    #[serde(default)]
+    pub b: Option<Real>,
+    /// Polytropic index γ.
+    #[serde(default = "defaults::gamma")]
+    pub gamma: Real,
+    /// Dynamic viscosity μ (Pa·s), used by the laminar viscosity models.
+    #[serde(default)]
+    pub mu: Real,
+}
+
+/// A region filled with fluid of one phase on the particle lattice.
+#[derive(Clone, Debug, Serialize, Deserialize, PartialEq)]
+#[serde(tag = "shape", rename_all = "snake_case", deny_unknown_fields)]
+pub enum RegionSpec {
+    /// Axis-aligned rectangle.
+    Rectangle {
+        /// Phase name.
+        phase: String,
+        /// Lower corner (m).
+        min: Coords,
+        /// Upper corner (m).
+        max: Coords,
+    },
+    /// Circle (disc).
+    Circle {
+        /// Phase name.
+        phase: String,
+        /// Centre (m).
+        center: Coords,
+        /// Radius (m).
+        radius: Real,
+    },
+    /// Simple polygon (vertices in order).
+    Polygon {
+        /// Phase name.
+        phase: String,
+        /// Vertices (m).
+        points: Vec<Coords>,
+    },
+}
+
+impl RegionSpec {
+    /// The phase name of the region.
+    pub fn phase(&self) -> &str {
+        match self {
+            RegionSpec::Rectangle { phase, .. }
+            | RegionSpec::Circle { phase, .. }
+            | RegionSpec::Polygon { phase, .. } => phase,
+        }
+    }
+}
+
+/// On which side of a wall polyline its boundary particles are laid.
+#[derive(Clone, Copy, Debug, Default, Serialize, Deserialize, PartialEq, Eq)]
+#[serde(rename_all = "snake_case")]
+pub enum WallSide {
+    /// Away from the fluid, found from the fluid particles next to the wall.
+    #[default]
+    Auto,
+    /// On the left of the direction of travel along the polyline (fluid on the right).
+    Left,
+    /// On the right of the direction of travel (fluid on the left).
+    Right,
+}
+
+/// A wall: a polyline of dynamic boundary particles.
+#[derive(Clone, Debug, Serialize, Deserialize, PartialEq)]
+#[serde(deny_unknown_fields)]
+pub struct WallSpec {
+    /// Vertices of the polyline (m).
+    pub points: Vec<Coords>,
+    /// Join the last vertex to the first.
+    #[serde(default)]
+    pub closed: bool,
+    /// Layers of boundary particles.
+    #[serde(default = "defaults::wall_layers")]
+    pub layers: u32,
+    /// Side the particles are laid on; the wall surface is the polyline itself.
+    #[serde(default)]
+    pub side: WallSide,
+    /// Phase whose equation of state the wall particles use (default: the first phase).
+    #[serde(default)]
+    pub phase: Option<String>,
+}
+
+/// Physical models and constants.
+#[derive(Clone, Debug, Serialize, Deserialize, PartialEq)]
+#[serde(deny_unknown_fields)]
+pub struct PhysicsSpec {
+    /// Gravity (m/s²).
+    #[serde(default = "defaults::gravity")]
+    pub gravity: Coords,
+    /// Monaghan artificial viscosity α (0 disables it).
+    #[serde(default = "defaults::artificial_viscosity")]
+    pub artificial_viscosity: Real,
+    /// Laminar viscosity model, using each phase's μ.
+    #[serde(default)]
+    pub laminar_viscosity: LaminarModel,
+    /// Density diffusion model.
+    #[serde(default)]
+    pub density_diffusion: DiffusionModel,
+    /// Density diffusion coefficient δ.
+    #[serde(default = "defaults::delta")]
+    pub density_diffusion_delta: Real,
+    /// Shepard filter interval in steps (0 disables it).
+    #[serde(default = "defaults::shepard_every")]
+    pub shepard_every: u32,
+    /// Start from hydrostatic densities.
+    #[serde(default = "defaults::yes")]
+    pub hydrostatic_start: bool,
+}
+
+impl Default for PhysicsSpec {
+    fn default() -> Self {
+        Self {
+            gravity: defaults::GRAVITY,
+            artificial_viscosity: defaults::ARTIFICIAL_VISCOSITY,
+            laminar_viscosity: LaminarModel::None,
+            density_diffusion: DiffusionModel::None,
+            density_diffusion_delta: defaults::DIFFUSION_DELTA,
+            shepard_every: defaults::SHEPARD_EVERY,
+            hydrostatic_start: true,
+        }
+    }
+}
+
+/// Time stepping.
+#[derive(Clone, Debug, Serialize, Deserialize, PartialEq)]
+#[serde(deny_unknown_fields)]
+pub struct TimeSpec {
+    /// End time (s).
+    pub end: Real,
+    /// Scheme.
+    #[serde(default)]
+    pub integrator: Scheme,
+    /// CFL number of the variable time step.
+    #[serde(default = "defaults::cfl")]
+    pub cfl: Real,
+    /// A fixed Δt (s) instead of the variable one.
+    #[serde(default)]
+    pub dt_fixed: Option<Real>,
+    /// Upper bound of the variable Δt (s).
+    #[serde(default)]
+    pub dt_max: Option<Real>,
+    /// Verlet: an Euler step every this many steps.
+    #[serde(default = "defaults::verlet_euler_every")]
+    pub verlet_euler_every: u32,
+    /// Stop as unstable when Δt falls below this fraction of the first Δt.
+    #[serde(default = "defaults::dt_collapse_ratio")]
+    pub dt_collapse_ratio: Real,
+}
+
+/// Output.
+#[derive(Clone, Debug, Serialize, Deserialize, PartialEq)]
+#[serde(deny_unknown_fields)]
+pub struct OutputSpec {
+    /// Snapshot interval (s); default end/50.
+    #[serde(default)]
+    pub interval: Option<Real>,
+    /// Diagnostics interval (s); default a tenth of the snapshot interval.
+    #[serde(default)]
+    pub diagnostics_interval: Option<Real>,
+    /// Write VTK snapshots.
+    #[serde(default = "defaults::yes")]
+    pub vtk: bool,
+}
+
+impl Default for OutputSpec {
+    fn default() -> Self {
+        Self {
+            interval: None,
+            diagnostics_interval: None,
+            vtk: true,
+        }
+    }
+}

@@ -1,0 +1,28 @@
+//! # oilsph-core
+//!
+//! The physics of oilsph, a weakly compressible SPH solver for oil and water: kernels,
+//! equations of state, the fused rate stage, time integrators, neighbour search, case
+//! setup and diagnostics. It knows nothing of files, command lines or plots; see the
+//! `oilsph-io` crate for those.
+//!
+//! Units are SI throughout. The method follows Rostami Hosseinkhani et al. (2018), restated
+//! in `shared/reference/paper.md`, with the references cited in each module.
+
+#![warn(missing_docs)]
+
+pub mod case;
+pub mod diagnostics;
+pub mod eos;
+pub mod integrate;
+pub mod kernel;
+pub mod math;
+pub mod neighbours;
+pub mod particles;
+pub mod physics;
+pub mod setup;
+pub mod simulation;
+pub mod timestep;
+
+pub use case::CaseSpec;
+pub use setup::CaseError;
+pub use simulation::{Instability, Simulation};

@@ -1,0 +1,234 @@
+//! Cell-linked list neighbour search.
+//!
+//! The domain is cut into cells of side ≥ the kernel support 2h. Every stage, particles are
+//! counting-sorted by cell (stable, O(N)) and all particle arrays reordered, so the particles
+//! of one cell are contiguous and, because cells are numbered x-fastest, the 3 cells of a row
+//! (ix − 1 … ix + 1) are one contiguous range. The neighbours of particle i are then found in
+//! 3^(D−1) contiguous index ranges (3 in 2D, 9 in 3D), which is what makes the pair loop
+//! cache-friendly. Candidates still have to be checked against r < 2h.
+
+use crate::math::{Real, Vector, DIM};
+use rayon::prelude::*;
+use std::ops::Range;
+
+/// Number of contiguous rows of cells around a particle (3^(D−1)).
+pub const ROWS: usize = 3usize.pow(DIM as u32 - 1);
+
+/// A uniform grid of cells with particles sorted by cell.
+#[derive(Clone, Debug)]
+pub struct CellGrid {
+    origin: Vector,
+    inv_cell: Real,
+    dims: [usize; DIM],
+    /// `cell_start[c]..cell_start[c + 1]` are the (sorted) particles of cell c.
+    cell_start: Vec<u32>,
+    /// Cell of each particle, in sorted order after [`CellGrid::sort`].
+    cell_of: Vec<u32>,
+    perm: Vec<u32>,
+    unsorted_cells: Vec<u32>,
+}
+
+impl CellGrid {
+    /// A grid covering the box [`min`, `max`] (m) with cells of side at least `cell` (m).
+    pub fn new(min: Vector, max: Vector, cell: Real) -> Self {
+        let ext = (max - min).to_array();
+        let mut dims = [1usize; DIM];
+        for d in 0..DIM {
+            dims[d] = ((ext[d] / cell).floor() as usize).max(1);
+        }
+        // Cells are at least `cell` wide: stretch them to cover the extent exactly.
+        let side = (0..DIM)
+            .map(|d| ext[d] / dims[d] as Real)
+            .fold(Real::INFINITY, Real::min)
+            .max(cell);
+        for d in 0..DIM {
+            dims[d] = ((ext[d] / side).ceil() as usize).max(1);
+        }
+        let ncells: usize = dims.iter().product();
+        Self {
+            origin: min,
+            inv_cell: 1.0 / side,
+            dims,
+            cell_start: vec![0; ncells + 1],
+            cell_of: Vec::new(),
+            perm: Vec::new(),
+            unsorted_cells: Vec::new(),
+        }
+    }
+
+    /// Number of cells along each axis.
+    pub fn dims(&self) -> [usize; DIM] {
+        self.dims
+    }
+
+    #[inline]
+    fn coords_of(&self, p: Vector) -> [usize; DIM] {
+        let rel = ((p - self.origin) * self.inv_cell).to_array();
+        let mut c = [0usize; DIM];
+        for d in 0..DIM {
+            // Clamped: particles outside the domain are caught by the stability check.
+            let v = rel[d].floor();
+            c[d] = if v.is_nan() || v < 0.0 {
+                0
+            } else {
+                (v as usize).min(self.dims[d] - 1)
+            };
+        }
+        c
+    }
+
+    #[inline]
+    fn linear(&self, c: [usize; DIM]) -> usize {
+        let mut idx = 0;
+        for d in (0..DIM).rev() {
+            idx = idx * self.dims[d] + c[d];
+        }
+        idx
+    }
+
+    /// Bins the particles at `pos` and returns the stable permutation that sorts them by
+    /// cell (new index k holds old particle `perm[k]`). The caller must reorder every
+    /// particle array with it; the grid's own per-particle data is already in the new order.
+    pub fn sort(&mut self, pos: &[Vector]) -> &[u32] {
+        let n = pos.len();
+        self.unsorted_cells.clear();
+        let this = &*self;
+        let cells: Vec<u32> = pos
+            .par_iter()
+            .map(|&p| this.linear(this.coords_of(p)) as u32)
+            .collect();
+        self.unsorted_cells = cells;
+        let ncells = self.cell_start.len() - 1;
+        self.cell_start.iter_mut().for_each(|c| *c = 0);
+        for &c in &self.unsorted_cells {
+            self.cell_start[c as usize + 1] += 1;
+        }
+        for c in 0..ncells {
+            self.cell_start[c + 1] += self.cell_start[c];
+        }
+        self.perm.resize(n, 0);
+        self.cell_of.resize(n, 0);
+        // Scatter in particle order: stable, hence deterministic.
+        let mut next: Vec<u32> = self.cell_start[..ncells].to_vec();
+        for (i, &c) in self.unsorted_cells.iter().enumerate() {
+            let slot = next[c as usize] as usize;
+            next[c as usize] += 1;
+            self.perm[slot] = i as u32;
+            self.cell_of[slot] = c;
+        }
+        &self.perm
+    }
+
+    /// The contiguous index ranges that hold every candidate neighbour of sorted particle
+    /// `i` (itself included). Valid after [`CellGrid::sort`] and the reorder.
+    #[inline]
+    pub fn neighbour_ranges(&self, i: usize) -> [Range<usize>; ROWS] {
+        let mut c = self.cell_of[i] as usize;
+        let mut coords = [0usize; DIM];
+        for d in 0..DIM {
+            coords[d] = c % self.dims[d];
+            c /= self.dims[d];
+        }
+        let x0 = coords[0].saturating_sub(1);
+        let x1 = (coords[0] + 1).min(self.dims[0] - 1);
+        let mut out: [Range<usize>; ROWS] = std::array::from_fn(|_| 0..0);
+        for (row, slot) in out.iter_mut().enumerate() {
+            // Offsets −1, 0, +1 in each of the axes 1..D, encoded in base 3.
+            let mut code = row;
+            let mut cc = coords;
+            let mut inside = true;
+            for d in 1..DIM {
+                let off = (code % 3) as isize - 1;
+                code /= 3;
+                let v = coords[d] as isize + off;
+                if v < 0 || v >= self.dims[d] as isize {
+                    inside = false;
+                    break;
+                }
+                cc[d] = v as usize;
+            }
+            if inside {
+                cc[0] = x0;
+                let a = self.linear(cc);
+                cc[0] = x1;
+                let b = self.linear(cc);
+                *slot = self.cell_start[a] as usize..self.cell_start[b + 1] as usize;
+            }
+        }
+        out
+    }
+}
+
+/// All pairs (i, j ≠ i) closer than `radius`, by brute force: O(N²), only for testing.
+pub fn brute_force_neighbours(pos: &[Vector], radius: Real) -> Vec<Vec<usize>> {
+    let r2 = radius * radius;
+    (0..pos.len())
+        .map(|i| {
+            (0..pos.len())
+                .filter(|&j| j != i && pos[i].distance_squared(pos[j]) < r2)
+                .collect()
+        })
+        .collect()
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use proptest::prelude::*;
+
+    fn grid_neighbours(pos: &[Vector], min: Vector, max: Vector, radius: Real) -> Vec<Vec<u32>> {
+        let mut grid = CellGrid::new(min, max, radius);
+        let perm = grid.sort(pos).to_vec();
+        let sorted: Vec<Vector> = perm.iter().map(|&k| pos[k as usize]).collect();
+        let mut out = vec![Vec::new(); pos.len()];
+        for i in 0..sorted.len() {
+            let mut list: Vec<u32> = Vec::new();
+            for r in grid.neighbour_ranges(i) {
+                for j in r {
+                    if j != i && sorted[i].distance_squared(sorted[j]) < radius * radius {
+                        list.push(perm[j]);
+                    }
+                }
+            }
+            list.sort();
+            out[perm[i] as usize] = list;
+        }
+        out
+    }
+
+    proptest! {
+        #![proptest_config(ProptestConfig::with_cases(64))]
+        #[test]
+        fn grid_matches_brute_force(
+            pts in prop::collection::vec((0.0f64..3.0, 0.0f64..2.0), 1..300),
+            radius in 0.05f64..0.9,
+        ) {
+            let pos: Vec<Vector> = pts.iter().map(|&(x, y)| Vector::new(x, y)).collect();
+            let got = grid_neighbours(&pos, Vector::ZERO, Vector::new(3.0, 2.0), radius);
+            let want = brute_force_neighbours(&pos, radius);
+            for i in 0..pos.len() {
+                let w: Vec<u32> = want[i].iter().map(|&j| j as u32).collect();
+                prop_assert_eq!(&got[i], &w);
+            }
+        }
+    }
+
+    #[test]
+    fn sort_is_stable_and_a_permutation() {
+        let pos: Vec<Vector> = (0..100)
+            .map(|i| Vector::new((i * 37 % 100) as Real * 0.01, (i % 7) as Real * 0.1))
+            .collect();
+        let mut grid = CellGrid::new(Vector::ZERO, Vector::new(1.0, 1.0), 0.2);
+        let perm = grid.sort(&pos).to_vec();
+        let mut seen = perm.clone();
+        seen.sort();
+        assert_eq!(seen, (0..100).collect::<Vec<u32>>());
+        // Within one cell, original order is kept.
+        for w in perm.windows(2) {
+            let (a, b) = (w[0] as usize, w[1] as usize);
+            let ca = grid.linear(grid.coords_of(pos[a]));
+            let cb = grid.linear(grid.coords_of(pos[b]));
+            assert!(ca < cb || (ca == cb && a < b));
+        }
+    }
+}

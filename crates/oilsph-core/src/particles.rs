@@ -1,0 +1,195 @@
+//! Particle storage as a struct of arrays.
+//!
+//! Every per-particle quantity is one `Vec`, all of the same length. The list of fields is
+//! written once, in [`particle_fields!`]: it generates the struct, the scratch buffers, the
+//! reordering routine used by the neighbour search (particles are sorted by cell every
+//! stage) and the length check, so a new field cannot be forgotten in any of them.
+
+use crate::math::{Real, Vector};
+use rayon::prelude::*;
+use serde::{Deserialize, Serialize};
+
+/// What a particle is.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Hash, Serialize, Deserialize)]
+#[repr(u8)]
+pub enum Kind {
+    /// Fluid particle: moves with the flow.
+    #[default]
+    Fluid = 0,
+    /// Fixed wall particle (dynamic boundary condition, Crespo et al. 2007).
+    Wall = 1,
+    /// Boundary particle with prescribed motion (piston wavemaker, …).
+    Moving = 2,
+    /// Boundary particle of a body (a boom, …), fixed or moving with its body.
+    Body = 3,
+}
+
+impl Kind {
+    /// True for the boundary kinds (anything that is not fluid).
+    #[inline]
+    pub fn is_boundary(self) -> bool {
+        self != Kind::Fluid
+    }
+}
+
+macro_rules! particle_fields {
+    ($($(#[doc = $doc:literal])* $name:ident : $ty:ty,)*) => {
+        /// All particles of a simulation, one array per quantity (SI units).
+        #[derive(Clone, Debug, Default, Serialize, Deserialize)]
+        pub struct Particles {
+            $($(#[doc = $doc])* pub $name: Vec<$ty>,)*
+        }
+
+        /// Reusable buffers with the same fields as [`Particles`], used to reorder them
+        /// without allocating.
+        #[derive(Clone, Debug, Default)]
+        pub struct ParticleScratch {
+            $($name: Vec<$ty>,)*
+        }
+
+        impl Particles {
+            /// Reorders every field so that new index `k` holds old particle `perm[k]`.
+            pub fn reorder(&mut self, perm: &[u32], scratch: &mut ParticleScratch) {
+                $(
+                    scratch.$name.clear();
+                    let src = &self.$name;
+                    scratch.$name.par_extend(perm.par_iter().map(|&k| src[k as usize]));
+                    std::mem::swap(&mut self.$name, &mut scratch.$name);
+                )*
+            }
+
+            /// Checks that every field has the length of `pos`.
+            pub fn lengths_consistent(&self) -> bool {
+                let n = self.pos.len();
+                true $(&& self.$name.len() == n)*
+            }
+
+            /// Reserves room for `extra` more particles in every field.
+            pub fn reserve(&mut self, extra: usize) {
+                $(self.$name.reserve(extra);)*
+            }
+        }
+    };
+}
+
+particle_fields! {
+    /// Position r (m).
+    pos: Vector,
+    /// Velocity v (m/s).
+    vel: Vector,
+    /// Density ρ (kg/m³).
+    rho: Real,
+    /// Pressure P (Pa), always EOS(ρ).
+    press: Real,
+    /// Mass m (kg; kg/m in 2D).
+    mass: Real,
+    /// Phase index into the case's phase table.
+    phase: u8,
+    /// Particle kind.
+    kind: Kind,
+    /// Group: the index of the fluid region or wall/body that created the particle.
+    group: u16,
+    /// Stable identifier, the index at creation.
+    id: u32,
+    /// Initial position (m), the reference for prescribed motions.
+    home: Vector,
+    /// Integrator state: position at the start of the step rⁿ (m).
+    pos_n: Vector,
+    /// Integrator state: velocity vⁿ (predictor–corrector, symplectic) or vⁿ⁻¹ (Verlet) (m/s).
+    vel_n: Vector,
+    /// Integrator state: density ρⁿ or ρⁿ⁻¹ (kg/m³).
+    rho_n: Real,
+}
+
+/// Everything needed to add one particle.
+#[derive(Clone, Copy, Debug)]
+pub struct NewParticle {
+    /// Position (m).
+    pub pos: Vector,
+    /// Velocity (m/s).
+    pub vel: Vector,
+    /// Density (kg/m³).
+    pub rho: Real,
+    /// Mass (kg).
+    pub mass: Real,
+    /// Phase index.
+    pub phase: u8,
+    /// Kind.
+    pub kind: Kind,
+    /// Group index.
+    pub group: u16,
+}
+
+impl Particles {
+    /// Number of particles.
+    pub fn len(&self) -> usize {
+        self.pos.len()
+    }
+
+    /// True when there are no particles.
+    pub fn is_empty(&self) -> bool {
+        self.pos.is_empty()
+    }
+
+    /// Appends one particle; pressure is set to 0 (call the EOS afterwards), the id is the
+    /// current count.
+    pub fn push(&mut self, p: NewParticle) {
+        let id = self.len() as u32;
+        self.pos.push(p.pos);
+        self.vel.push(p.vel);
+        self.rho.push(p.rho);
+        self.press.push(0.0);
+        self.mass.push(p.mass);
+        self.phase.push(p.phase);
+        self.kind.push(p.kind);
+        self.group.push(p.group);
+        self.id.push(id);
+        self.home.push(p.pos);
+        self.pos_n.push(p.pos);
+        self.vel_n.push(p.vel);
+        self.rho_n.push(p.rho);
+    }
+
+    /// Number of particles of each kind, indexed by `Kind as usize`.
+    pub fn count_kinds(&self) -> [usize; 4] {
+        let mut c = [0; 4];
+        for k in &self.kind {
+            c[*k as usize] += 1;
+        }
+        c
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn reorder_moves_every_field() {
+        let mut p = Particles::default();
+        for i in 0..5 {
+            p.push(NewParticle {
+                pos: Vector::splat(i as Real),
+                vel: Vector::splat(-(i as Real)),
+                rho: 1000.0 + i as Real,
+                mass: 1.0,
+                phase: i as u8,
+                kind: if i % 2 == 0 { Kind::Fluid } else { Kind::Wall },
+                group: i as u16,
+            });
+        }
+        let perm = [4u32, 2, 0, 1, 3];
+        let mut s = ParticleScratch::default();
+        p.reorder(&perm, &mut s);
+        assert!(p.lengths_consistent());
+        for (k, &old) in perm.iter().enumerate() {
+            assert_eq!(p.id[k], old);
+            assert_eq!(p.pos[k].x, old as Real);
+            assert_eq!(p.vel_n[k].x, -(old as Real));
+            assert_eq!(p.rho_n[k], 1000.0 + old as Real);
+            assert_eq!(p.phase[k], old as u8);
+            assert_eq!(p.group[k], old as u16);
+        }
+        assert_eq!(p.count_kinds(), [3, 2, 0, 0]);
+    }
+}

@@ -1,0 +1,222 @@
+//! The fused rate stage: one read-only, parallel pass over all particles that evaluates
+//! every pair term of the continuity and momentum equations at once:
+//!
+//! dρ_i/dt = Σ_j m_j v_ij · ∇_i W_ij  [+ density diffusion]                (continuity)
+//! dv_i/dt = −Σ_j m_j [(P_i + P_j)/(ρ_i ρ_j) + Π_ij] ∇_i W_ij [+ laminar] + g   (momentum)
+//!
+//! Each particle i gathers over its own neighbours and writes only its own outputs, so the
+//! result does not depend on the number of threads: sums run in the same (sorted) order
+//! whatever thread owns i. The stage also returns the maxima the time-step conditions need.
+
+use super::{
+    artificial_viscosity, continuity, density_diffusion, laminar_viscosity, pressure_gradient,
+    DiffusionModel, LaminarModel, SphParams,
+};
+use crate::kernel::Kernel;
+use crate::math::{Real, Vector};
+use crate::neighbours::CellGrid;
+use crate::particles::{Kind, Particles};
+use rayon::prelude::*;
+
+/// Time derivatives of the evolved quantities.
+#[derive(Clone, Debug, Default)]
+pub struct Rates {
+    /// dv/dt (m/s²), zero for boundary particles.
+    pub acc: Vec<Vector>,
+    /// dρ/dt (kg/m³/s).
+    pub drho: Vec<Real>,
+}
+
+impl Rates {
+    /// Resizes both arrays to `n` particles.
+    pub fn resize(&mut self, n: usize) {
+        self.acc.resize(n, Vector::ZERO);
+        self.drho.resize(n, 0.0);
+    }
+}
+
+/// Maxima over the particles, for the time-step conditions.
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct RateInfo {
+    /// max |dv/dt| over fluid particles (m/s²).
+    pub max_acc: Real,
+    /// max over pairs of |h v_ij · r_ij/(r² + η²)| (m/s).
+    pub max_visc: Real,
+    /// max sound speed over fluid particles (m/s).
+    pub max_sound: Real,
+}
+
+impl RateInfo {
+    fn merge(a: Self, b: Self) -> Self {
+        Self {
+            max_acc: a.max_acc.max(b.max_acc),
+            max_visc: a.max_visc.max(b.max_visc),
+            max_sound: a.max_sound.max(b.max_sound),
+        }
+    }
+}
+
+/// Sets P = EOS(ρ) for every particle, each with the equation of state of its phase.
+pub fn update_pressure(p: &mut Particles, params: &SphParams) {
+    let phases = &params.phases;
+    p.press
+        .par_iter_mut()
+        .zip(p.rho.par_iter())
+        .zip(p.phase.par_iter())
+        .with_min_len(1024)
+        .for_each(|((pr, &rho), &ph)| *pr = phases[ph as usize].eos.pressure(rho));
+}
+
+/// Evaluates all rates for particles sorted by `grid`. `p.press` must be current.
+pub fn compute<K: Kernel>(
+    kernel: &K,
+    params: &SphParams,
+    grid: &CellGrid,
+    p: &Particles,
+    out: &mut Rates,
+) -> RateInfo {
+    let n = p.len();
+    out.resize(n);
+    out.acc
+        .par_iter_mut()
+        .zip(out.drho.par_iter_mut())
+        .enumerate()
+        .with_min_len(256)
+        .map(|(i, (acc, drho))| {
+            let (a, d, info) = if p.kind[i] == Kind::Fluid {
+                fluid_particle(kernel, params, grid, p, i)
+            } else {
+                boundary_particle(kernel, grid, p, i)
+            };
+            *acc = a;
+            *drho = d;
+            info
+        })
+        .reduce(RateInfo::default, RateInfo::merge)
+}
+
+#[inline(always)]
+fn fluid_particle<K: Kernel>(
+    kernel: &K,
+    params: &SphParams,
+    grid: &CellGrid,
+    p: &Particles,
+    i: usize,
+) -> (Vector, Real, RateInfo) {
+    let h = params.h;
+    let eta2 = params.eta2();
+    let supp2 = kernel.support() * kernel.support();
+    let ri = p.pos[i];
+    let vi = p.vel[i];
+    let rho_i = p.rho[i];
+    let inv_rho_i = 1.0 / rho_i;
+    let p_i = p.press[i];
+    let phase_i = p.phase[i];
+    let ph = &params.phases[phase_i as usize];
+    let mu_i = ph.mu;
+    let c_i = ph.c0;
+    let alpha = params.alpha;
+    let laminar = params.laminar;
+    let diffusion = params.diffusion;
+    let delta_h_c0 = params.delta * h * c_i;
+    let rho0_i = ph.eos.rho0;
+
+    let mut acc = Vector::ZERO;
+    let mut drho = 0.0;
+    let mut max_visc: Real = 0.0;
+    for range in grid.neighbour_ranges(i) {
+        for j in range {
+            let dr = ri - p.pos[j];
+            let r2 = dr.length_squared();
+            if r2 >= supp2 || j == i {
+                continue;
+            }
+            let r = r2.sqrt();
+            let f = kernel.f(r);
+            let dv = vi - p.vel[j];
+            let vdotr = dv.dot(dr);
+            let m_j = p.mass[j];
+            let rho_j = p.rho[j];
+            let inv_rho_j = 1.0 / rho_j;
+            let phase_j = p.phase[j];
+            let pj = &params.phases[phase_j as usize];
+
+            drho += continuity::pair(m_j, vdotr, f);
+
+            let mut scalar = pressure_gradient::pair_scalar(p_i, p.press[j], inv_rho_i, inv_rho_j);
+            if alpha > 0.0 {
+                scalar += artificial_viscosity::pair_scalar(
+                    alpha,
+                    h,
+                    vdotr,
+                    r2,
+                    eta2,
+                    0.5 * (c_i + pj.c0),
+                    0.5 * (rho_i + rho_j),
+                );
+            }
+            match laminar {
+                LaminarModel::None => {}
+                LaminarModel::Morris => {
+                    let s = laminar_viscosity::morris_scalar(
+                        m_j, mu_i, pj.mu, inv_rho_i, inv_rho_j, r2, f, eta2,
+                    );
+                    acc += dv * s;
+                }
+                LaminarModel::Cleary => {
+                    scalar += laminar_viscosity::cleary_scalar(
+                        mu_i, pj.mu, inv_rho_i, inv_rho_j, vdotr, r2, eta2,
+                    );
+                }
+            }
+            acc -= dr * (m_j * scalar * f);
+
+            let visc = (h * vdotr / (r2 + eta2)).abs();
+            max_visc = max_visc.max(visc);
+
+            if diffusion != DiffusionModel::None && p.kind[j] == Kind::Fluid && phase_j == phase_i {
+                let mut drho_ji = rho_j - rho_i;
+                if diffusion == DiffusionModel::Fourtakas {
+                    drho_ji -=
+                        density_diffusion::hydrostatic_difference(rho0_i, params.gravity, dr, c_i);
+                }
+                drho += density_diffusion::pair(delta_h_c0, drho_ji, r2, f, eta2, m_j * inv_rho_j);
+            }
+        }
+    }
+    acc += params.gravity;
+    let info = RateInfo {
+        max_acc: acc.length(),
+        max_visc,
+        max_sound: ph.eos.sound_speed(rho_i),
+    };
+    (acc, drho, info)
+}
+
+#[inline(always)]
+fn boundary_particle<K: Kernel>(
+    kernel: &K,
+    grid: &CellGrid,
+    p: &Particles,
+    i: usize,
+) -> (Vector, Real, RateInfo) {
+    let supp2 = kernel.support() * kernel.support();
+    let ri = p.pos[i];
+    let vi = p.vel[i];
+    let mut drho = 0.0;
+    for range in grid.neighbour_ranges(i) {
+        for j in range {
+            if p.kind[j] != Kind::Fluid {
+                continue;
+            }
+            let dr = ri - p.pos[j];
+            let r2 = dr.length_squared();
+            if r2 >= supp2 {
+                continue;
+            }
+            let f = kernel.f(r2.sqrt());
+            drho += continuity::pair(p.mass[j], (vi - p.vel[j]).dot(dr), f);
+        }
+    }
+    (Vector::ZERO, drho, RateInfo::default())
+}

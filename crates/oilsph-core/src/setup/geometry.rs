@@ -1,0 +1,156 @@
+//! Plane geometry for case setup: lattice filling, point-in-shape tests, distances and
+//! offset polylines. All lengths in m.
+
+use crate::math::{Real, Vector};
+
+/// Distance from `p` to the segment [`a`, `b`].
+pub fn distance_to_segment(p: Vector, a: Vector, b: Vector) -> Real {
+    let ab = b - a;
+    let len2 = ab.length_squared();
+    let t = if len2 > 0.0 {
+        ((p - a).dot(ab) / len2).clamp(0.0, 1.0)
+    } else {
+        0.0
+    };
+    p.distance(a + ab * t)
+}
+
+/// Even–odd (ray casting) point-in-polygon test.
+pub fn point_in_polygon(p: Vector, poly: &[Vector]) -> bool {
+    let mut inside = false;
+    let n = poly.len();
+    let mut j = n - 1;
+    for i in 0..n {
+        let (a, b) = (poly[i], poly[j]);
+        if (a.y > p.y) != (b.y > p.y) {
+            let x = a.x + (p.y - a.y) * (b.x - a.x) / (b.y - a.y);
+            if p.x < x {
+                inside = !inside;
+            }
+        }
+        j = i;
+    }
+    inside
+}
+
+/// Left normal of the direction `d` (unit).
+#[inline]
+pub fn left_normal(d: Vector) -> Vector {
+    Vector::new(-d.y, d.x)
+}
+
+/// The segments of a polyline, closing it if asked.
+pub fn segments(points: &[Vector], closed: bool) -> Vec<(Vector, Vector)> {
+    let mut s: Vec<(Vector, Vector)> = points.windows(2).map(|w| (w[0], w[1])).collect();
+    if closed && points.len() > 2 {
+        s.push((points[points.len() - 1], points[0]));
+    }
+    s
+}
+
+/// The polyline offset by `dist` along `sign ×` each segment's left normal, with mitre
+/// joins at interior vertices.
+pub fn offset_polyline(points: &[Vector], closed: bool, dist: Real, sign: Real) -> Vec<Vector> {
+    let n = points.len();
+    let seg_normal = |a: Vector, b: Vector| left_normal((b - a).normalize_or_zero()) * sign;
+    let nseg = if closed { n } else { n - 1 };
+    let normals: Vec<Vector> = (0..nseg)
+        .map(|k| seg_normal(points[k], points[(k + 1) % n]))
+        .collect();
+    (0..n)
+        .map(|k| {
+            let prev = if k > 0 {
+                Some(normals[k - 1])
+            } else if closed {
+                Some(normals[nseg - 1])
+            } else {
+                None
+            };
+            let next = if k < nseg { Some(normals[k]) } else { None };
+            let off = match (prev, next) {
+                (Some(a), Some(b)) => {
+                    let denom = 1.0 + a.dot(b);
+                    if denom > 1e-6 {
+                        (a + b) / denom
+                    } else {
+                        a
+                    }
+                }
+                (Some(a), None) | (None, Some(a)) => a,
+                (None, None) => Vector::ZERO,
+            };
+            points[k] + off * dist
+        })
+        .collect()
+}
+
+/// Points along a polyline spaced as close to `dx` as each segment allows, vertices included.
+pub fn discretise_polyline(points: &[Vector], closed: bool, dx: Real) -> Vec<Vector> {
+    let mut out = Vec::new();
+    let segs = segments(points, closed);
+    for (a, b) in &segs {
+        let len = a.distance(*b);
+        let n = ((len / dx).round() as usize).max(1);
+        for m in 0..n {
+            out.push(*a + (*b - *a) * (m as Real / n as Real));
+        }
+    }
+    if !closed {
+        if let Some(last) = points.last() {
+            out.push(*last);
+        }
+    }
+    out
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn polygon_and_segment() {
+        let sq = [
+            Vector::new(0.0, 0.0),
+            Vector::new(1.0, 0.0),
+            Vector::new(1.0, 1.0),
+            Vector::new(0.0, 1.0),
+        ];
+        assert!(point_in_polygon(Vector::new(0.5, 0.5), &sq));
+        assert!(!point_in_polygon(Vector::new(1.5, 0.5), &sq));
+        let d = distance_to_segment(Vector::new(0.5, 2.0), sq[0], sq[1]);
+        assert!((d - 2.0).abs() < 1e-15);
+        let d = distance_to_segment(Vector::new(2.0, 0.0), sq[0], sq[1]);
+        assert!((d - 1.0).abs() < 1e-15);
+    }
+
+    #[test]
+    fn offset_of_a_tank_is_a_mitred_box() {
+        let tank = [
+            Vector::new(0.0, 3.0),
+            Vector::new(0.0, 0.0),
+            Vector::new(4.0, 0.0),
+            Vector::new(4.0, 3.0),
+        ];
+        // Travelling down, right, up: the inside is on the left, so lay particles right.
+        let off = offset_polyline(&tank, false, 0.005, -1.0);
+        let expect = [
+            (-0.005, 3.0),
+            (-0.005, -0.005),
+            (4.005, -0.005),
+            (4.005, 3.0),
+        ];
+        for (p, e) in off.iter().zip(expect) {
+            assert!(
+                (p.x - e.0).abs() < 1e-12 && (p.y - e.1).abs() < 1e-12,
+                "{p}"
+            );
+        }
+        let pts = discretise_polyline(&off, false, 0.01);
+        // Segments of 3.005, 4.01 and 3.005 m at ≈ 0.01 m, and the final vertex.
+        assert_eq!(pts.len(), 301 + 401 + 301 + 1);
+        for w in pts.windows(2) {
+            let d = w[0].distance(w[1]);
+            assert!((d - 0.01).abs() < 1e-4, "spacing {d}");
+        }
+    }
+}

@@ -1,0 +1,616 @@
+//! From a [`CaseSpec`] to particles and parameters: validation with errors that name the
+//! field and the fix, lattice filling of fluid regions, wall particles, hydrostatic start.
+//!
+//! Fluid particles sit on the lattice (i + ½, j + ½) Δx anchored at the origin, so regions
+//! of different phases tile without gaps or overlaps; a point belongs to the last region
+//! that contains it. Wall particles lie on lines offset from the wall polyline by
+//! (k + ½) Δx, k = 0 … layers − 1, on the side away from the fluid, so that the wall
+//! surface is the polyline itself and the first fluid particles are Δx from the first
+//! boundary layer. Fluid particles closer than Δx/2 to a wall polyline are removed.
+
+pub mod geometry;
+pub mod hydrostatic;
+
+use crate::case::{defaults, CaseSpec, RegionSpec, SmoothingRule, WallSide};
+use crate::eos::Tait;
+use crate::math::{cell_volume, vector, Coords, Real, Vector, DIM};
+use crate::particles::{Kind, NewParticle, Particles};
+use crate::physics::{PhaseParams, SphParams};
+use geometry::{distance_to_segment, left_normal, point_in_polygon, segments};
+
+/// A case that cannot be run, with the field at fault and how to fix it.
+#[derive(Clone, Debug, PartialEq, thiserror::Error)]
+#[error("{field}: {message}; fix: {fix}")]
+#[non_exhaustive]
+pub struct CaseError {
+    /// Dotted path of the offending field, e.g. `phases[0].rho0`.
+    pub field: String,
+    /// What is wrong.
+    pub message: String,
+    /// How to fix it.
+    pub fix: String,
+}
+
+impl CaseError {
+    /// A new error.
+    pub fn new(
+        field: impl Into<String>,
+        message: impl Into<String>,
+        fix: impl Into<String>,
+    ) -> Self {
+        Self {
+            field: field.into(),
+            message: message.into(),
+            fix: fix.into(),
+        }
+    }
+}
+
+/// Result of setting a case up.
+#[derive(Clone, Debug)]
+pub struct Setup {
+    /// All particles, fluid first, then walls.
+    pub particles: Particles,
+    /// Physical parameters.
+    pub params: SphParams,
+    /// Lower corner of the domain (m).
+    pub domain_min: Vector,
+    /// Upper corner of the domain (m).
+    pub domain_max: Vector,
+    /// Things worth telling the user that do not stop the run.
+    pub warnings: Vec<String>,
+}
+
+fn finite_positive(x: Real) -> bool {
+    x.is_finite() && x > 0.0
+}
+
+fn check(
+    cond: bool,
+    field: impl Into<String>,
+    message: String,
+    fix: &str,
+) -> Result<(), CaseError> {
+    if cond {
+        Ok(())
+    } else {
+        Err(CaseError::new(field, message, fix))
+    }
+}
+
+fn coords_finite(c: &Coords) -> bool {
+    c.iter().all(|x| x.is_finite())
+}
+
+/// Validates `case` and builds particles and parameters.
+pub fn build(case: &CaseSpec) -> Result<Setup, CaseError> {
+    let mut warnings = Vec::new();
+    // --- resolution
+    let dx = case.resolution.dx;
+    check(
+        finite_positive(dx),
+        "resolution.dx",
+        format!("must be a positive length in m, got {dx}"),
+        "give the initial particle spacing, e.g. dx = 0.01",
+    )?;
+    let h_factor = match (case.resolution.h_factor, case.resolution.smoothing) {
+        (Some(_), Some(_)) => {
+            return Err(CaseError::new(
+                "resolution.h_factor",
+                "both h_factor and smoothing are given".to_string(),
+                "keep one of them",
+            ))
+        }
+        (Some(f), None) => {
+            check(
+                f.is_finite() && (0.5..=4.0).contains(&f),
+                "resolution.h_factor",
+                format!("h/dx must lie between 0.5 and 4, got {f}"),
+                "use a value such as 1.3 (the paper's rule) or 1.4142",
+            )?;
+            f
+        }
+        (None, Some(SmoothingRule::Paper)) | (None, None) => defaults::H_FACTOR_PAPER,
+    };
+    let h = h_factor * dx;
+
+    // --- domain
+    let dmin = case.domain.min;
+    let dmax = case.domain.max;
+    check(
+        coords_finite(&dmin) && coords_finite(&dmax) && (0..DIM).all(|d| dmin[d] < dmax[d]),
+        "domain",
+        format!("min {dmin:?} must be below max {dmax:?} in every direction"),
+        "give domain.min and domain.max as the lower and upper corners in m",
+    )?;
+    let domain_min = vector(dmin);
+    let domain_max = vector(dmax);
+    let inside_domain = |p: Vector| (0..DIM).all(|d| p[d] >= dmin[d] && p[d] <= dmax[d]);
+
+    // --- phases
+    check(
+        !case.phases.is_empty(),
+        "phases",
+        "no phase is defined".to_string(),
+        "add a [[phases]] table with name, rho0 and c0",
+    )?;
+    check(
+        case.phases.len() <= 255,
+        "phases",
+        format!("{} phases, at most 255 are supported", case.phases.len()),
+        "merge phases",
+    )?;
+    let mut phases = Vec::new();
+    for (k, ph) in case.phases.iter().enumerate() {
+        let f = |name: &str| format!("phases[{k}].{name}");
+        check(
+            !ph.name.is_empty(),
+            f("name"),
+            "is empty".into(),
+            "give the phase a name such as \"water\"",
+        )?;
+        if case.phases[..k].iter().any(|o| o.name == ph.name) {
+            return Err(CaseError::new(
+                f("name"),
+                format!("phase name \"{}\" is used twice", ph.name),
+                "give every phase its own name",
+            ));
+        }
+        check(
+            finite_positive(ph.rho0),
+            f("rho0"),
+            format!("must be a positive density in kg/m³, got {}", ph.rho0),
+            "e.g. rho0 = 1000.0 for water",
+        )?;
+        check(
+            ph.gamma.is_finite() && ph.gamma >= 1.0,
+            f("gamma"),
+            format!("must be at least 1, got {}", ph.gamma),
+            "use gamma = 7 for water and oil",
+        )?;
+        check(
+            ph.mu.is_finite() && ph.mu >= 0.0,
+            f("mu"),
+            format!(
+                "must be a non-negative dynamic viscosity in Pa·s, got {}",
+                ph.mu
+            ),
+            "e.g. mu = 1.0e-3 for water",
+        )?;
+        let eos = match (ph.c0, ph.b) {
+            (Some(c0), None) => {
+                check(
+                    finite_positive(c0),
+                    f("c0"),
+                    format!("must be a positive sound speed in m/s, got {c0}"),
+                    "about 10 times the largest expected flow speed, e.g. c0 = 20 * sqrt(g * depth)",
+                )?;
+                Tait::from_sound_speed(ph.rho0, c0, ph.gamma)
+            }
+            (None, Some(b)) => {
+                check(
+                    finite_positive(b),
+                    f("b"),
+                    format!("must be a positive stiffness in Pa, got {b}"),
+                    "B = rho0 c0² / gamma",
+                )?;
+                Tait::from_stiffness(ph.rho0, b, ph.gamma)
+            }
+            (Some(_), Some(_)) => {
+                return Err(CaseError::new(
+                    f("c0"),
+                    "both c0 and b are given".to_string(),
+                    "give the sound speed c0 or the stiffness b, not both",
+                ))
+            }
+            (None, None) => {
+                return Err(CaseError::new(
+                    f("c0"),
+                    "neither c0 nor b is given".to_string(),
+                    "add c0 (m/s), about 10 times the largest expected flow speed",
+                ))
+            }
+        };
+        phases.push(PhaseParams {
+            name: ph.name.clone(),
+            c0: eos.c0(),
+            eos,
+            mu: ph.mu,
+        });
+    }
+    let phase_index = |name: &str, field: String| -> Result<u8, CaseError> {
+        phases
+            .iter()
+            .position(|p| p.name == name)
+            .map(|i| i as u8)
+            .ok_or_else(|| {
+                let known: Vec<&str> = phases.iter().map(|p| p.name.as_str()).collect();
+                CaseError::new(
+                    field,
+                    format!("unknown phase \"{name}\""),
+                    format!("use one of the phases defined: {}", known.join(", ")),
+                )
+            })
+    };
+
+    // --- physics
+    let phys = &case.physics;
+    check(
+        coords_finite(&phys.gravity),
+        "physics.gravity",
+        format!("must be finite, got {:?}", phys.gravity),
+        "e.g. gravity = [0.0, -9.81]",
+    )?;
+    check(
+        phys.artificial_viscosity.is_finite() && phys.artificial_viscosity >= 0.0,
+        "physics.artificial_viscosity",
+        format!("must be non-negative, got {}", phys.artificial_viscosity),
+        "use a value between 0.01 and 0.1, or 0 to disable",
+    )?;
+    check(
+        phys.density_diffusion_delta.is_finite() && phys.density_diffusion_delta >= 0.0,
+        "physics.density_diffusion_delta",
+        format!("must be non-negative, got {}", phys.density_diffusion_delta),
+        "use 0.1",
+    )?;
+    if phys.artificial_viscosity > 0.5 {
+        warnings.push(format!(
+            "physics.artificial_viscosity = {} is very dissipative (usual range 0.01-0.1)",
+            phys.artificial_viscosity
+        ));
+    }
+
+    // --- time
+    let t = &case.time;
+    check(
+        finite_positive(t.end),
+        "time.end",
+        format!("must be a positive time in s, got {}", t.end),
+        "give the simulated end time, e.g. end = 1.0",
+    )?;
+    check(
+        t.cfl.is_finite() && t.cfl > 0.0 && t.cfl <= 1.0,
+        "time.cfl",
+        format!("must lie in (0, 1], got {}", t.cfl),
+        "use 0.2",
+    )?;
+    if let Some(dt) = t.dt_fixed {
+        check(
+            finite_positive(dt),
+            "time.dt_fixed",
+            format!("must be a positive time step in s, got {dt}"),
+            "remove it for the variable time step",
+        )?;
+    }
+    if let Some(dt) = t.dt_max {
+        check(
+            finite_positive(dt),
+            "time.dt_max",
+            format!("must be positive, got {dt}"),
+            "remove it or give a bound in s",
+        )?;
+    }
+    check(
+        t.verlet_euler_every >= 1,
+        "time.verlet_euler_every",
+        "must be at least 1".into(),
+        "use 40",
+    )?;
+    check(
+        t.dt_collapse_ratio.is_finite() && t.dt_collapse_ratio >= 0.0 && t.dt_collapse_ratio < 1.0,
+        "time.dt_collapse_ratio",
+        format!("must lie in [0, 1), got {}", t.dt_collapse_ratio),
+        "use 0.001",
+    )?;
+
+    // --- output
+    if let Some(iv) = case.output.interval {
+        check(
+            finite_positive(iv),
+            "output.interval",
+            format!("must be a positive time in s, got {iv}"),
+            "e.g. interval = 0.05",
+        )?;
+    }
+    if let Some(iv) = case.output.diagnostics_interval {
+        check(
+            finite_positive(iv),
+            "output.diagnostics_interval",
+            format!("must be a positive time in s, got {iv}"),
+            "e.g. diagnostics_interval = 0.01",
+        )?;
+    }
+
+    // --- fluid regions
+    check(
+        !case.fluid.is_empty(),
+        "fluid",
+        "no fluid region is defined".into(),
+        "add a [[fluid]] table, e.g. shape = \"rectangle\", phase = \"water\", min, max",
+    )?;
+    let mut region_phase = Vec::new();
+    let mut bb_min = Vector::splat(Real::INFINITY);
+    let mut bb_max = Vector::splat(Real::NEG_INFINITY);
+    for (k, reg) in case.fluid.iter().enumerate() {
+        let f = |name: &str| format!("fluid[{k}].{name}");
+        region_phase.push(phase_index(reg.phase(), f("phase"))?);
+        let (lo, hi) = match reg {
+            RegionSpec::Rectangle { min, max, .. } => {
+                check(
+                    coords_finite(min) && coords_finite(max) && (0..DIM).all(|d| min[d] < max[d]),
+                    f("min"),
+                    format!("min {min:?} must be below max {max:?} in every direction"),
+                    "give the lower and upper corners of the rectangle in m",
+                )?;
+                (vector(*min), vector(*max))
+            }
+            RegionSpec::Circle { center, radius, .. } => {
+                check(
+                    coords_finite(center) && finite_positive(*radius),
+                    f("radius"),
+                    format!("must be a positive radius in m, got {radius}"),
+                    "e.g. radius = 0.25",
+                )?;
+                let c = vector(*center);
+                (c - Vector::splat(*radius), c + Vector::splat(*radius))
+            }
+            RegionSpec::Polygon { points, .. } => {
+                check(
+                    points.len() >= 3 && points.iter().all(coords_finite),
+                    f("points"),
+                    format!(
+                        "a polygon needs at least 3 finite vertices, got {}",
+                        points.len()
+                    ),
+                    "list the vertices in order, e.g. points = [[0,0],[1,0],[0,1]]",
+                )?;
+                let mut lo = Vector::splat(Real::INFINITY);
+                let mut hi = Vector::splat(Real::NEG_INFINITY);
+                for p in points {
+                    lo = lo.min(vector(*p));
+                    hi = hi.max(vector(*p));
+                }
+                (lo, hi)
+            }
+        };
+        if !(inside_domain(lo) && inside_domain(hi)) {
+            return Err(CaseError::new(
+                format!("fluid[{k}]"),
+                format!("the region spans {lo} to {hi}, outside the domain {domain_min} to {domain_max}"),
+                "move the region inside the domain or enlarge domain.min/domain.max",
+            ));
+        }
+        bb_min = bb_min.min(lo);
+        bb_max = bb_max.max(hi);
+    }
+
+    // Region membership: last region containing the point wins.
+    let region_contains = |reg: &RegionSpec, p: Vector| -> bool {
+        match reg {
+            RegionSpec::Rectangle { min, max, .. } => {
+                (0..DIM).all(|d| p[d] >= min[d] && p[d] < max[d])
+            }
+            RegionSpec::Circle { center, radius, .. } => p.distance(vector(*center)) < *radius,
+            RegionSpec::Polygon { points, .. } => {
+                let poly: Vec<Vector> = points.iter().map(|c| vector(*c)).collect();
+                point_in_polygon(p, &poly)
+            }
+        }
+    };
+    let polys: Vec<Option<Vec<Vector>>> = case
+        .fluid
+        .iter()
+        .map(|r| match r {
+            RegionSpec::Polygon { points, .. } => Some(points.iter().map(|c| vector(*c)).collect()),
+            _ => None,
+        })
+        .collect();
+
+    // --- walls (validated before the fluid so that fluid next to walls can be removed)
+    let mut wall_lines: Vec<(usize, Vec<Vector>, bool)> = Vec::new();
+    for (k, w) in case.walls.iter().enumerate() {
+        let f = |name: &str| format!("walls[{k}].{name}");
+        check(
+            w.points.len() >= 2 && w.points.iter().all(coords_finite),
+            f("points"),
+            format!(
+                "a wall needs at least 2 finite vertices, got {}",
+                w.points.len()
+            ),
+            "list the polyline vertices, e.g. points = [[0,1],[0,0],[4,0],[4,1]]",
+        )?;
+        check(
+            (1..=8).contains(&w.layers),
+            f("layers"),
+            format!("must be between 1 and 8, got {}", w.layers),
+            "use 1 (as DualSPHysics) to 3 layers",
+        )?;
+        let pts: Vec<Vector> = w.points.iter().map(|c| vector(*c)).collect();
+        if let Some((a, b)) = segments(&pts, w.closed)
+            .iter()
+            .find(|(a, b)| a.distance(*b) == 0.0)
+        {
+            return Err(CaseError::new(
+                f("points"),
+                format!("two consecutive vertices coincide at {a} / {b}"),
+                "remove the repeated vertex",
+            ));
+        }
+        wall_lines.push((k, pts, w.closed));
+    }
+
+    // --- fill the lattice
+    let imin: Vec<i64> = (0..DIM)
+        .map(|d| (bb_min[d] / dx).floor() as i64 - 1)
+        .collect();
+    let imax: Vec<i64> = (0..DIM)
+        .map(|d| (bb_max[d] / dx).ceil() as i64 + 1)
+        .collect();
+    let mut fluid_pts: Vec<(Vector, usize)> = Vec::new();
+    let mut count_per_region = vec![0usize; case.fluid.len()];
+    let nx = (imax[0] - imin[0]) as usize;
+    let ny = (imax[1] - imin[1]) as usize;
+    if nx.saturating_mul(ny) > 200_000_000 {
+        return Err(CaseError::new(
+            "resolution.dx",
+            format!("dx = {dx} m gives over 2e8 lattice points for the fluid regions"),
+            "use a larger dx",
+        ));
+    }
+    for iy in imin[1]..imax[1] {
+        for ix in imin[0]..imax[0] {
+            let p = Vector::new((ix as Real + 0.5) * dx, (iy as Real + 0.5) * dx);
+            let mut owner = None;
+            for (k, reg) in case.fluid.iter().enumerate().rev() {
+                let inside = match (&polys[k], reg) {
+                    (Some(poly), _) => point_in_polygon(p, poly),
+                    (None, r) => region_contains(r, p),
+                };
+                if inside {
+                    owner = Some(k);
+                    break;
+                }
+            }
+            if let Some(k) = owner {
+                count_per_region[k] += 1;
+                fluid_pts.push((p, k));
+            }
+        }
+    }
+    for (k, &c) in count_per_region.iter().enumerate() {
+        if c == 0 {
+            return Err(CaseError::new(
+                format!("fluid[{k}]"),
+                format!("the region holds no particle at dx = {dx} m (too small, or hidden by later regions)"),
+                "use a smaller resolution.dx or a larger region",
+            ));
+        }
+    }
+    // Remove fluid too close to walls.
+    let min_gap = 0.5 * dx * (1.0 - 1e-6);
+    let all_segments: Vec<(Vector, Vector)> = wall_lines
+        .iter()
+        .flat_map(|(_, pts, closed)| segments(pts, *closed))
+        .collect();
+    fluid_pts.retain(|(p, _)| {
+        !all_segments
+            .iter()
+            .any(|(a, b)| distance_to_segment(*p, *a, *b) < min_gap)
+    });
+    check(
+        !fluid_pts.is_empty(),
+        "fluid",
+        "no fluid particle is left after removing those inside walls".into(),
+        "check that the fluid regions lie inside the walls",
+    )?;
+
+    // --- particles
+    let vol = cell_volume(dx);
+    let mut particles = Particles::default();
+    particles.reserve(fluid_pts.len());
+    for (p, k) in &fluid_pts {
+        let ph = region_phase[*k];
+        let rho0 = phases[ph as usize].eos.rho0;
+        particles.push(NewParticle {
+            pos: *p,
+            vel: Vector::ZERO,
+            rho: rho0,
+            mass: rho0 * vol,
+            phase: ph,
+            kind: Kind::Fluid,
+            group: *k as u16,
+        });
+    }
+    let n_fluid = particles.len();
+
+    for (k, pts, closed) in &wall_lines {
+        let w = &case.walls[*k];
+        let ph = match &w.phase {
+            Some(name) => phase_index(name, format!("walls[{k}].phase"))?,
+            None => 0,
+        };
+        let sign = match w.side {
+            WallSide::Left => 1.0,
+            WallSide::Right => -1.0,
+            WallSide::Auto => {
+                // Fluid on the left of travel → lay the particles on the right (sign −1).
+                let mut left = 0i64;
+                let mut right = 0i64;
+                for (a, b) in segments(pts, *closed) {
+                    let n = left_normal((b - a).normalize());
+                    for (p, _) in &fluid_pts {
+                        if distance_to_segment(*p, a, b) < 1.5 * dx {
+                            if (*p - a).dot(n) > 0.0 {
+                                left += 1;
+                            } else {
+                                right += 1;
+                            }
+                        }
+                    }
+                }
+                if left == 0 && right == 0 {
+                    return Err(CaseError::new(
+                        format!("walls[{k}].side"),
+                        "no fluid touches this wall, so its side cannot be found".to_string(),
+                        "set side = \"left\" or \"right\" (the side of travel the particles go on)",
+                    ));
+                }
+                if left >= right {
+                    -1.0
+                } else {
+                    1.0
+                }
+            }
+        };
+        let rho0 = phases[ph as usize].eos.rho0;
+        for layer in 0..w.layers {
+            let off = geometry::offset_polyline(pts, *closed, (layer as Real + 0.5) * dx, sign);
+            for q in geometry::discretise_polyline(&off, *closed, dx) {
+                if !inside_domain(q) {
+                    return Err(CaseError::new(
+                        format!("walls[{k}].points"),
+                        format!("wall particle at {q} falls outside the domain {domain_min} to {domain_max}"),
+                        "enlarge the domain by a few dx around the walls",
+                    ));
+                }
+                particles.push(NewParticle {
+                    pos: q,
+                    vel: Vector::ZERO,
+                    rho: rho0,
+                    mass: rho0 * vol,
+                    phase: ph,
+                    kind: Kind::Wall,
+                    group: *k as u16,
+                });
+            }
+        }
+    }
+
+    let params = SphParams {
+        h,
+        dx,
+        gravity: vector(phys.gravity),
+        alpha: phys.artificial_viscosity,
+        laminar: phys.laminar_viscosity,
+        diffusion: phys.density_diffusion,
+        delta: phys.density_diffusion_delta,
+        shepard_every: phys.shepard_every,
+        phases,
+    };
+    if phys.hydrostatic_start {
+        if let Some(w) = hydrostatic::initialise(&mut particles, &params, n_fluid) {
+            warnings.push(w);
+        }
+    }
+    crate::physics::rates::update_pressure(&mut particles, &params);
+    for i in 0..particles.len() {
+        particles.rho_n[i] = particles.rho[i];
+    }
+    Ok(Setup {
+        particles,
+        params,
+        domain_min,
+        domain_max,
+        warnings,
+    })
+}

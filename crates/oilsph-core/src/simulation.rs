@@ -1,0 +1,391 @@
+//! A running simulation: particles, parameters, neighbour grid, integrator and clock.
+//!
+//! [`Simulation::step`] advances one time step and checks the new state: non-finite values,
+//! particles leaving the domain and a collapsing Δt stop the run with an [`Instability`]
+//! that says what happened, when and where.
+
+use crate::case::CaseSpec;
+use crate::integrate::{DtContext, DtPolicy, Integrator, RateSystem, StepReport};
+use crate::kernel::{CubicSpline, Kernel, KernelKind, WendlandC2};
+use crate::math::{Real, Vector};
+use crate::neighbours::CellGrid;
+use crate::particles::{Kind, ParticleScratch, Particles};
+use crate::physics::rates::{self, RateInfo, Rates};
+use crate::physics::{dynamic_boundary, shepard, LaminarModel, SphParams};
+use crate::setup::{self, CaseError};
+use rayon::prelude::*;
+use serde::{Deserialize, Serialize};
+
+/// The kernel in use.
+#[derive(Clone, Copy, Debug)]
+pub enum AnyKernel {
+    /// Wendland C2.
+    Wendland(WendlandC2),
+    /// Cubic spline.
+    Cubic(CubicSpline),
+}
+
+impl AnyKernel {
+    /// The kernel of `kind` for smoothing length `h` (m).
+    pub fn new(kind: KernelKind, h: Real) -> Self {
+        match kind {
+            KernelKind::Wendland => AnyKernel::Wendland(WendlandC2::new(h)),
+            KernelKind::CubicSpline => AnyKernel::Cubic(CubicSpline::new(h)),
+        }
+    }
+
+    /// Support radius (m).
+    pub fn support(&self) -> Real {
+        match self {
+            AnyKernel::Wendland(k) => k.support(),
+            AnyKernel::Cubic(k) => k.support(),
+        }
+    }
+}
+
+/// The SPH right-hand side: owns the grid and scratch buffers, implements [`RateSystem`].
+#[derive(Clone, Debug)]
+pub struct SphSystem {
+    /// Physical parameters.
+    pub params: SphParams,
+    /// Kernel.
+    pub kernel: AnyKernel,
+    grid: CellGrid,
+    scratch: ParticleScratch,
+    evaluations: u64,
+}
+
+impl SphSystem {
+    /// Sorts the particles by cell (reordering every field) so that the grid is current.
+    pub fn sort(&mut self, p: &mut Particles) {
+        let perm = self.grid.sort(&p.pos);
+        p.reorder(perm, &mut self.scratch);
+    }
+
+    /// The neighbour grid, valid after [`SphSystem::sort`].
+    pub fn grid(&self) -> &CellGrid {
+        &self.grid
+    }
+
+    /// Number of rate evaluations so far.
+    pub fn evaluations(&self) -> u64 {
+        self.evaluations
+    }
+
+    /// Replaces the density of every fluid particle by its per-phase Shepard average; the
+    /// integrator's saved density is shifted by the same amount so that multi-step schemes
+    /// (Verlet) keep the filtered value.
+    pub fn shepard_filter(&mut self, p: &mut Particles, buf: &mut Vec<Real>) {
+        self.sort(p);
+        match &self.kernel {
+            AnyKernel::Wendland(k) => shepard::filtered_density(k, &self.grid, p, buf),
+            AnyKernel::Cubic(k) => shepard::filtered_density(k, &self.grid, p, buf),
+        }
+        p.rho
+            .par_iter_mut()
+            .zip(p.rho_n.par_iter_mut())
+            .zip(buf.par_iter())
+            .for_each(|((rho, rho_n), &new)| {
+                *rho_n += new - *rho;
+                *rho = new;
+            });
+        rates::update_pressure(p, &self.params);
+    }
+}
+
+impl RateSystem for SphSystem {
+    fn rates(&mut self, _t: Real, p: &mut Particles, out: &mut Rates) -> RateInfo {
+        self.sort(p);
+        rates::update_pressure(p, &self.params);
+        self.evaluations += 1;
+        match &self.kernel {
+            AnyKernel::Wendland(k) => rates::compute(k, &self.params, &self.grid, p, out),
+            AnyKernel::Cubic(k) => rates::compute(k, &self.params, &self.grid, p, out),
+        }
+    }
+
+    fn constrain(&mut self, _t: Real, p: &mut Particles) {
+        let phases = &self.params.phases;
+        p.rho
+            .par_iter_mut()
+            .zip(p.kind.par_iter())
+            .zip(p.phase.par_iter())
+            .with_min_len(1024)
+            .for_each(|((rho, kind), &ph)| {
+                if kind.is_boundary() {
+                    *rho = dynamic_boundary::clamp_density(*rho, phases[ph as usize].eos.rho0);
+                }
+            });
+    }
+}
+
+/// Why a run stopped as unstable.
+#[derive(Clone, Debug, PartialEq, thiserror::Error, Serialize, Deserialize)]
+#[non_exhaustive]
+pub enum Instability {
+    /// A position, velocity or density became NaN or infinite.
+    #[error("particle {id} has a non-finite {quantity} at t = {t:.6} s (step {step}), near ({x:.4}, {y:.4}) m")]
+    NonFinite {
+        /// Particle id.
+        id: u32,
+        /// Which quantity.
+        quantity: String,
+        /// Time (s).
+        t: Real,
+        /// Step.
+        step: u64,
+        /// Last finite position x (m).
+        x: Real,
+        /// Last finite position y (m).
+        y: Real,
+    },
+    /// A particle left the domain box.
+    #[error("particle {id} left the domain at t = {t:.6} s (step {step}): it is at ({x:.4}, {y:.4}) m, outside {min:?} to {max:?}")]
+    LeftDomain {
+        /// Particle id.
+        id: u32,
+        /// Time (s).
+        t: Real,
+        /// Step.
+        step: u64,
+        /// Position x (m).
+        x: Real,
+        /// Position y (m).
+        y: Real,
+        /// Domain lower corner (m).
+        min: [Real; 2],
+        /// Domain upper corner (m).
+        max: [Real; 2],
+    },
+    /// Δt collapsed below the floor.
+    #[error("the time step collapsed to {dt:e} s at t = {t:.6} s (step {step}), below {floor:e} s (the first step's {dt_first:e} s times time.dt_collapse_ratio)")]
+    DtCollapse {
+        /// Δt (s).
+        dt: Real,
+        /// Floor (s).
+        floor: Real,
+        /// First Δt (s).
+        dt_first: Real,
+        /// Time (s).
+        t: Real,
+        /// Step.
+        step: u64,
+    },
+}
+
+/// The state that a checkpoint must hold to resume a run exactly.
+#[derive(Clone, Debug, Serialize, Deserialize)]
+pub struct Checkpoint {
+    /// Particles, the integrator state included.
+    pub particles: Particles,
+    /// Simulated time (s).
+    pub time: Real,
+    /// Steps taken.
+    pub steps: u64,
+    /// Δt of the first step (s).
+    pub dt_first: Option<Real>,
+}
+
+/// A running simulation.
+#[derive(Clone, Debug)]
+pub struct Simulation {
+    /// Particles.
+    pub particles: Particles,
+    /// Right-hand side.
+    pub system: SphSystem,
+    integrator: Integrator,
+    policy: DtPolicy,
+    time: Real,
+    domain_min: Vector,
+    domain_max: Vector,
+    dt_first: Option<Real>,
+    dt_collapse_ratio: Real,
+    last: Option<StepReport>,
+    shepard_buf: Vec<Real>,
+    /// Warnings from the setup.
+    pub warnings: Vec<String>,
+}
+
+impl Simulation {
+    /// Validates `case` and sets the simulation up at t = 0.
+    pub fn new(case: &CaseSpec) -> Result<Self, CaseError> {
+        let s = setup::build(case)?;
+        let h = s.params.h;
+        let kernel = AnyKernel::new(case.kernel, h);
+        let grid = CellGrid::new(s.domain_min, s.domain_max, kernel.support());
+        let nu_max = if s.params.laminar == LaminarModel::None {
+            0.0
+        } else {
+            s.params
+                .phases
+                .iter()
+                .map(|p| p.mu / p.eos.rho0)
+                .fold(0.0, Real::max)
+        };
+        let policy = match case.time.dt_fixed {
+            Some(dt) => DtPolicy::Fixed(dt),
+            None => DtPolicy::Variable(DtContext {
+                h,
+                cfl: case.time.cfl,
+                nu_max,
+                dt_max: case.time.dt_max.unwrap_or(Real::INFINITY),
+            }),
+        };
+        Ok(Self {
+            particles: s.particles,
+            system: SphSystem {
+                params: s.params,
+                kernel,
+                grid,
+                scratch: ParticleScratch::default(),
+                evaluations: 0,
+            },
+            integrator: Integrator::new(case.time.integrator, case.time.verlet_euler_every),
+            policy,
+            time: 0.0,
+            domain_min: s.domain_min,
+            domain_max: s.domain_max,
+            dt_first: None,
+            dt_collapse_ratio: case.time.dt_collapse_ratio,
+            last: None,
+            shepard_buf: Vec::new(),
+            warnings: s.warnings,
+        })
+    }
+
+    /// Simulated time (s).
+    pub fn time(&self) -> Real {
+        self.time
+    }
+
+    /// Steps taken.
+    pub fn steps(&self) -> u64 {
+        self.integrator.steps
+    }
+
+    /// The last step's report.
+    pub fn last_step(&self) -> Option<StepReport> {
+        self.last
+    }
+
+    /// Physical parameters.
+    pub fn params(&self) -> &SphParams {
+        &self.system.params
+    }
+
+    /// Δt the first step would take (s), from one rate evaluation of the current state
+    /// (does not advance the simulation).
+    pub fn estimate_dt(&mut self) -> Real {
+        let mut p = self.particles.clone();
+        let mut rates = Rates::default();
+        let info = self.system.rates(self.time, &mut p, &mut rates);
+        self.policy.dt(&info)
+    }
+
+    /// Advances one step.
+    pub fn step(&mut self) -> Result<StepReport, Instability> {
+        let steps = self.integrator.steps;
+        let every = self.system.params.shepard_every as u64;
+        if every > 0 && steps > 0 && steps % every == 0 {
+            self.system
+                .shepard_filter(&mut self.particles, &mut self.shepard_buf);
+        }
+        let report = self.integrator.step(
+            &mut self.system,
+            &mut self.particles,
+            self.time,
+            &self.policy,
+        );
+        self.time += report.dt;
+        self.last = Some(report);
+        let dt_first = *self.dt_first.get_or_insert(report.dt);
+        let floor = dt_first * self.dt_collapse_ratio;
+        if !(report.dt >= floor) {
+            return Err(Instability::DtCollapse {
+                dt: report.dt,
+                floor,
+                dt_first,
+                t: self.time,
+                step: self.integrator.steps,
+            });
+        }
+        self.check_state().map(|_| report)
+    }
+
+    fn check_state(&self) -> Result<(), Instability> {
+        let p = &self.particles;
+        let (lo, hi) = (self.domain_min, self.domain_max);
+        let bad = (0..p.len()).into_par_iter().find_first(|&i| {
+            let r = p.pos[i];
+            !(r.is_finite() && p.vel[i].is_finite() && p.rho[i].is_finite())
+                || r.cmplt(lo).any()
+                || r.cmpgt(hi).any()
+        });
+        let Some(i) = bad else { return Ok(()) };
+        let r = p.pos[i];
+        let step = self.integrator.steps;
+        let t = self.time;
+        if r.is_finite() && p.vel[i].is_finite() && p.rho[i].is_finite() {
+            Err(Instability::LeftDomain {
+                id: p.id[i],
+                t,
+                step,
+                x: r.x,
+                y: r.y,
+                min: lo.to_array(),
+                max: hi.to_array(),
+            })
+        } else {
+            let quantity = if !r.is_finite() {
+                "position"
+            } else if !p.vel[i].is_finite() {
+                "velocity"
+            } else {
+                "density"
+            };
+            Err(Instability::NonFinite {
+                id: p.id[i],
+                quantity: quantity.into(),
+                t,
+                step,
+                x: p.pos_n[i].x,
+                y: p.pos_n[i].y,
+            })
+        }
+    }
+
+    /// The state needed to resume exactly.
+    pub fn checkpoint(&self) -> Checkpoint {
+        Checkpoint {
+            particles: self.particles.clone(),
+            time: self.time,
+            steps: self.integrator.steps,
+            dt_first: self.dt_first,
+        }
+    }
+
+    /// Restores a checkpoint taken from a simulation of the same case.
+    pub fn restore(&mut self, c: Checkpoint) -> Result<(), String> {
+        if c.particles.len() != self.particles.len() || !c.particles.lengths_consistent() {
+            return Err(format!(
+                "the checkpoint holds {} particles, the case {}",
+                c.particles.len(),
+                self.particles.len()
+            ));
+        }
+        self.particles = c.particles;
+        self.time = c.time;
+        self.integrator.steps = c.steps;
+        self.dt_first = c.dt_first;
+        Ok(())
+    }
+
+    /// Number of fluid particles.
+    pub fn fluid_count(&self) -> usize {
+        self.particles
+            .kind
+            .iter()
+            .filter(|k| **k == Kind::Fluid)
+            .count()
+    }
+}
