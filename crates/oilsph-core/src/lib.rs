@@ -22,6 +22,7 @@ pub mod physics;
 pub mod setup;
 pub mod simulation;
 pub mod timestep;
+pub mod waves;
 
 pub use case::CaseSpec;
 pub use setup::CaseError;

@@ -23,7 +23,7 @@
 //!
 //! # Solving for m
 //!
-//! The unknown is s = −ln m₁ ∈ (0, 700], so that m = 1 − 10⁻¹² (s ≈ 27.6) and
+//! The unknown is s = −ln m₁ ∈ (0, 10⁶], so that m = 1 − 10⁻¹² (s ≈ 27.6) and
 //! beyond is as easy to represent as m = 0.5, and K, E are evaluated from m₁
 //! directly (see [`super::elliptic::ellipke_complement`]). T(s) decreases
 //! from +∞ where c² → 0 (small m, unphysical branch) to a minimum and then
@@ -51,8 +51,11 @@
 use super::elliptic::{ellipke_complement, jacobi_complement};
 use super::error::{positive, WaveError};
 
-/// Largest s = −ln m₁ considered (m₁ ≈ 1e-304).
-const S_MAX: f64 = 700.0;
+/// Largest s = −ln m₁ considered. Beyond s ≈ 700, m₁ underflows; there
+/// K = ln 4 + s/2 and E = 1 are exact to double precision (A&S 17.3.26).
+const S_MAX: f64 = 1e6;
+/// Above this s, the asymptotic K, E are used (m₁ < 1e-260).
+const S_ASYMPTOTIC: f64 = 600.0;
 /// Smallest s considered (m ≈ 1e-10).
 const S_MIN: f64 = 1e-10;
 /// Points of the logarithmic scan in s.
@@ -71,7 +74,9 @@ pub struct CnoidalWave {
     pub g: f64,
     /// Elliptic parameter m, 0 < m < 1 (rounds to 1.0 when m₁ < ε/2).
     pub m: f64,
-    /// Complementary parameter m₁ = 1 − m, kept to full relative precision.
+    /// Complementary parameter m₁ = 1 − m, kept to full relative precision
+    /// (it underflows to 0 only for absurdly long waves, where cn = sech to
+    /// double precision).
     pub m1: f64,
     /// Complete elliptic integral of the first kind K(m).
     pub k_m: f64,
@@ -85,23 +90,34 @@ pub struct CnoidalWave {
     pub trough: f64,
 }
 
-/// Wavelength, celerity² and period for (H, d, g, m₁); `None` when c² ≤ 0.
-fn relations(h: f64, d: f64, g: f64, m1: f64) -> (f64, f64, f64, Option<(f64, f64, f64)>) {
-    let m = 1.0 - m1;
-    let (k, e) = ellipke_complement(m1);
+/// Elliptic quantities at s = −ln m₁: (m, m₁, K, E).
+fn elliptic_of_s(s: f64) -> (f64, f64, f64, f64) {
+    let m1 = (-s).exp();
+    let m = -(-s).exp_m1();
+    if s > S_ASYMPTOTIC {
+        (m, m1, std::f64::consts::LN_2 * 2.0 + 0.5 * s, 1.0)
+    } else {
+        let (k, e) = ellipke_complement(m1);
+        (m, m1, k, e)
+    }
+}
+
+/// (L, c, T) for (H, d, g) at s = −ln m₁; `None` when c² ≤ 0.
+fn relations(h: f64, d: f64, g: f64, s: f64) -> Option<(f64, f64, f64)> {
+    let (m, m1, k, e) = elliptic_of_s(s);
     let length = (16.0 * d * d * d * m / (3.0 * h)).sqrt() * k;
     let c2 = g * d * (1.0 + h / (m * d) * (1.0 + m1 - 3.0 * e / k));
     if c2 > 0.0 && length.is_finite() {
         let c = c2.sqrt();
-        (k, e, m, Some((length, c, length / c)))
+        Some((length, c, length / c))
     } else {
-        (k, e, m, None)
+        None
     }
 }
 
 /// Period T(s) with s = −ln m₁; +∞ where the celerity is not real.
 fn period_of_s(h: f64, d: f64, g: f64, s: f64) -> f64 {
-    match relations(h, d, g, (-s).exp()).3 {
+    match relations(h, d, g, s) {
         Some((_, _, t)) => t,
         None => f64::INFINITY,
     }
@@ -138,12 +154,12 @@ impl CnoidalWave {
         let s_at = |i: usize| (ln_lo + (ln_hi - ln_lo) * i as f64 / (SCAN_POINTS - 1) as f64).exp();
         let mut upper = S_MAX;
         let mut t_upper = t_of(upper);
-        if !(t_upper >= period) {
-            // T(s_max) is ~10² √(d/g) · √(d/H); practically unreachable.
+        if t_upper < period {
+            // T(s_max) ≈ 1e6 √(4d³/(3H)) / √(g(d+H)): unreachable in practice.
             return Err(WaveError::InvalidParameter {
                 name: "period",
                 value: period,
-                reason: "too long for double-precision cnoidal parameter (m1 < 1e-300)",
+                reason: "too long: m1 = 1 - m below exp(-1e6)",
             });
         }
         let mut bracket = None;
@@ -202,7 +218,7 @@ impl CnoidalWave {
         } else {
             hi
         };
-        let mut wave = Self::from_m1(h, d, g, (-s).exp())?;
+        let mut wave = Self::from_s(h, d, g, s)?;
         // Report the requested period; L/c reproduces it to rounding.
         wave.period = period;
         Ok(wave)
@@ -227,8 +243,13 @@ impl CnoidalWave {
                 reason: "must satisfy 0 < m1 < 1",
             });
         }
-        let (k_m, e_m, m, rel) = relations(h_wave, depth, g, m1);
-        let Some((length, celerity, period)) = rel else {
+        Self::from_s(h_wave, depth, g, -m1.ln())
+    }
+
+    /// Wave at s = −ln m₁ (m₁ may underflow to 0 for s > ~745).
+    fn from_s(h_wave: f64, depth: f64, g: f64, s: f64) -> Result<Self, WaveError> {
+        let (m, m1, k_m, e_m) = elliptic_of_s(s);
+        let Some((length, celerity, period)) = relations(h_wave, depth, g, s) else {
             return Err(WaveError::InvalidParameter {
                 name: "m1",
                 value: m1,
@@ -298,7 +319,11 @@ fn golden_min(f: &dyn Fn(f64) -> f64, s0: f64, f0: f64) -> (f64, f64) {
             break;
         }
     }
-    let (s, v) = if f1 < f2 { (x1.exp(), f1) } else { (x2.exp(), f2) };
+    let (s, v) = if f1 < f2 {
+        (x1.exp(), f1)
+    } else {
+        (x2.exp(), f2)
+    };
     if v < f0 {
         (s, v)
     } else {
@@ -389,7 +414,9 @@ mod tests {
     fn period_relation_and_travelling_form() {
         let w = CnoidalWave::new(0.08, 2.5, 0.35, G).unwrap();
         assert!((w.length / w.celerity - w.period).abs() < 1e-12 * w.period);
-        assert!((w.length - (16.0 * 0.35f64.powi(3) * w.m / (3.0 * 0.08)).sqrt() * w.k_m).abs() < 1e-12);
+        assert!(
+            (w.length - (16.0 * 0.35f64.powi(3) * w.m / (3.0 * 0.08)).sqrt() * w.k_m).abs() < 1e-12
+        );
         let c2 = G * 0.35 * (1.0 + 0.08 / (w.m * 0.35) * (2.0 - w.m - 3.0 * w.e_m / w.k_m));
         assert!((w.celerity - c2.sqrt()).abs() < 1e-12);
         // η(x, t) = η(x − c t, 0) and periodicity in x and t.
@@ -408,7 +435,12 @@ mod tests {
         let w = CnoidalWave::new(h, t, d, G).unwrap();
         assert!(w.m < 0.01, "m = {}", w.m);
         let lin = LinearWave::new(t, d, G).unwrap();
-        assert!((w.length / lin.length - 1.0).abs() < 1e-3, "{} vs {}", w.length, lin.length);
+        assert!(
+            (w.length / lin.length - 1.0).abs() < 1e-3,
+            "{} vs {}",
+            w.length,
+            lin.length
+        );
         for i in 0..50 {
             let x = w.length * i as f64 / 50.0;
             let cosine = 0.5 * h * (2.0 * std::f64::consts::PI * x / w.length).cos();

@@ -218,7 +218,7 @@ mod tests {
         let w = LinearWave::new(t, 1000.0, G).unwrap();
         let l0 = deep_water_wavelength(t, G);
         assert!((w.length - l0).abs() < 1e-13 * l0);
-        assert!((l0 - 1.561_284_639_2).abs() < 1e-9);
+        assert!((l0 - 1.561_309_991_731_493).abs() < 1e-14);
         assert!((w.group_velocity - 0.5 * w.celerity).abs() < 1e-13);
     }
 
@@ -262,7 +262,8 @@ mod tests {
             let y: f64 = kd;
             let book = 2.0 * ((2.0 * y).cosh() - 1.0) / ((2.0 * y).sinh() + 2.0 * y);
             let r = biesel_piston_ratio(kd);
-            assert!((r - book).abs() < 1e-14 * book, "kd={kd}: {r} vs {book}");
+            // (the textbook cosh 2y − 1 form itself loses ~ε/(2y²) for small y)
+            assert!((r - book).abs() < 1e-13 * book, "kd={kd}: {r} vs {book}");
         }
         // Monotone increasing.
         let mut prev = 0.0;
@@ -299,7 +300,9 @@ mod tests {
         let w = LinearWave::new(1.5, 0.4, G).unwrap();
         let s = w.piston_stroke(0.05);
         assert!((w.height_from_stroke(s) - 0.05).abs() < 1e-16);
-        assert!(s > 0.05 / 2.0 && s < 0.05 / w.kd());
+        // H/S < min(kd, 2) (H/S = kd (1 − (kd)⁴/45 + …) for small kd).
+        assert!(s > 0.05 / 2.0 && s > 0.05 / w.kd());
+        assert!(biesel_piston_ratio(0.1) < 0.1 && biesel_piston_ratio(3.0) < 2.0);
     }
 
     #[test]

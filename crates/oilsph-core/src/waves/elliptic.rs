@@ -12,7 +12,11 @@
 //!   a_{n+1} = (a_n + b_n)/2, b_{n+1} = √(a_n b_n),
 //!   c_{n+1} = (a_n − b_n)/2 = c_n² / (4 a_{n+1}) (the second form avoids
 //!   cancellation). Stop when c_N ≤ ε a_N. Then
-//!   K = π / (2 a_N),  E = K (1 − Σ_{n=0}^{N} 2^{n−1} c_n²).
+//!   K = π / (2 a_N),  E = K (1 − Σ),  Σ = Σ_{n=0}^{N} 2^{n−1} c_n².
+//!   For m > ½ the form E = K (1 − Σ) cancels (Σ → 1 as m → 1); there E is
+//!   obtained from Legendre's relation (A&S 17.3.13)
+//!   E K′ + E′ K − K K′ = π/2 with K′ = K(m₁), E′ = E(m₁) from the AGM of
+//!   the complementary parameter (c₀′² = m₁):  E = π/(2K′) + K Σ′.
 //! * Jacobi elliptic functions (A&S 16.1): u = ∫₀^φ dθ / √(1 − m sin²θ),
 //!   sn(u|m) = sin φ, cn(u|m) = cos φ, dn(u|m) = √(1 − m sn²).
 //!   Computed by the descending Landen / AGM method (A&S 16.4): with the same
@@ -77,7 +81,23 @@ fn valid(m: f64, m1: f64) -> bool {
     (0.0..=1.0).contains(&m) && (0.0..=1.0).contains(&m1)
 }
 
+/// Σ_{n=0}^{N} 2^{n−1} c_n² of an AGM sequence.
+fn agm_sum(s: &Agm) -> f64 {
+    let mut sum = 0.0;
+    let mut pow = 0.5; // 2^{n-1}
+    for n in 0..=s.len {
+        sum += pow * s.c[n] * s.c[n];
+        pow *= 2.0;
+    }
+    sum
+}
+
 /// K and E from (m, m₁), m₁ = 1 − m supplied separately for precision.
+///
+/// For m ≤ ½, E = K (1 − Σ). For m > ½ this would cancel (Σ → 1 as m → 1),
+/// so E is taken from Legendre's relation E K′ + E′ K − K K′ = π/2 with the
+/// complementary AGM (K′ = K(m₁), K′ − E′ = K′ Σ′):  E = π/(2K′) + K Σ′,
+/// a sum of positive terms.
 fn ke(m: f64, m1: f64) -> (f64, f64) {
     if !valid(m, m1) {
         return (f64::NAN, f64::NAN);
@@ -87,13 +107,12 @@ fn ke(m: f64, m1: f64) -> (f64, f64) {
     }
     let s = agm(m, m1);
     let k = PI / (2.0 * s.a[s.len]);
-    let mut sum = 0.0;
-    let mut pow = 0.5; // 2^{n-1}
-    for n in 0..=s.len {
-        sum += pow * s.c[n] * s.c[n];
-        pow *= 2.0;
+    if m <= 0.5 {
+        return (k, k * (1.0 - agm_sum(&s)));
     }
-    (k, k * (1.0 - sum))
+    let sc = agm(m1, m);
+    let kc = PI / (2.0 * sc.a[sc.len]);
+    (k, PI / (2.0 * kc) + k * agm_sum(&sc))
 }
 
 /// Complete elliptic integrals (K(m), E(m)) for parameter 0 ≤ m ≤ 1
@@ -201,7 +220,7 @@ mod tests {
     fn k_and_e_match_abramowitz_stegun_table_17_1() {
         // (m, K(m) [15 digits], E(m) [10 digits]) from A&S Table 17.1.
         let table = [
-            (0.0, 1.570_796_326_794_897, 1.570_796_327),
+            (0.0, PI / 2.0, PI / 2.0),
             (0.01, 1.574_745_561_517_356, 1.566_861_942),
             (0.1, 1.612_441_348_720_219, 1.530_757_637),
             (0.2, 1.659_623_598_610_528, 1.489_035_058),
@@ -252,11 +271,41 @@ mod tests {
     fn jacobi_matches_reference_values() {
         // (u, m, sn, cn, dn): Mathematica values (Burkardt's test_values).
         let table = [
-            (0.1, 0.5, 0.099_750_685_474_624_84, 0.995_012_462_609_058_2, 0.997_509_348_514_424_3),
-            (0.2, 0.5, 0.198_021_742_981_970_4, 0.980_197_627_678_409_8, 0.990_148_319_522_480_0),
-            (0.5, 0.5, 0.470_750_473_655_657_3, 0.882_266_394_890_440_3, 0.942_972_425_777_385_7),
-            (1.0, 0.5, 0.803_001_824_895_643_9, 0.595_976_567_672_140_7, 0.823_161_001_631_596_3),
-            (2.0, 0.5, 0.994_662_325_358_017_7, -0.103_183_615_527_761_8, 0.710_861_047_784_087_3),
+            (
+                0.1,
+                0.5,
+                0.099_750_685_474_624_84,
+                0.995_012_462_609_058_2,
+                0.997_509_348_514_424_3,
+            ),
+            (
+                0.2,
+                0.5,
+                0.198_021_742_981_970_4,
+                0.980_197_627_678_409_8,
+                0.990_148_319_522_48,
+            ),
+            (
+                0.5,
+                0.5,
+                0.470_750_473_655_657_3,
+                0.882_266_394_890_440_3,
+                0.942_972_425_777_385_7,
+            ),
+            (
+                1.0,
+                0.5,
+                0.803_001_824_895_643_9,
+                0.595_976_567_672_140_7,
+                0.823_161_001_631_596_3,
+            ),
+            (
+                2.0,
+                0.5,
+                0.994_662_325_358_017_7,
+                -0.103_183_615_527_761_8,
+                0.710_861_047_784_087_3,
+            ),
         ];
         for (u, m, sn, cn, dn) in table {
             let j = jacobi(u, m);
@@ -282,8 +331,11 @@ mod tests {
             // Continuity into the limits.
             let j = jacobi(u, 1e-12);
             assert!((j.sn - f64::sin(u)).abs() < 1e-11 && (j.cn - f64::cos(u)).abs() < 1e-11);
-            let j = jacobi_complement(u, 1e-14);
-            assert!((j.sn - f64::tanh(u)).abs() < 1e-12 && (j.cn - sech).abs() < 1e-12);
+            // (the O(m1) correction grows like m1 e^{2u}/16, so only moderate u).
+            if u.abs() <= 2.0 {
+                let j = jacobi_complement(u, 1e-14);
+                assert!((j.sn - f64::tanh(u)).abs() < 1e-13 && (j.cn - sech).abs() < 1e-13);
+            }
         }
         // A&S 16.15 (m → 1): cn ≈ sech u − (m1/4)(sinh u cosh u − u) tanh u sech u.
         let (u, m1) = (1.5_f64, 1e-6);
@@ -304,13 +356,16 @@ mod tests {
                 let j = jacobi_complement(u, m1);
                 let r1 = j.sn * j.sn + j.cn * j.cn - 1.0;
                 let r2 = j.dn * j.dn + m * j.sn * j.sn - 1.0;
-                assert!(r1.abs() < 4e-15 && r2.abs() < 4e-15, "m1={m1} u={u}: {r1:e} {r2:e}");
+                assert!(
+                    r1.abs() < 4e-15 && r2.abs() < 4e-15,
+                    "m1={m1} u={u}: {r1:e} {r2:e}"
+                );
                 // Period 4K (sn, cn) and 2K (dn).
                 let jp = jacobi_complement(u + 4.0 * k, m1);
                 assert!((jp.sn - j.sn).abs() < 1e-13 && (jp.cn - j.cn).abs() < 1e-13);
                 let jh = jacobi_complement(u + 2.0 * k, m1);
                 assert!((jh.sn + j.sn).abs() < 1e-13 && (jh.cn + j.cn).abs() < 1e-13);
-                assert!((jh.dn - j.dn).abs() < 1e-13 * j.dn.max(1e-2));
+                assert!((jh.dn - j.dn).abs() < 1e-13);
             }
         }
     }

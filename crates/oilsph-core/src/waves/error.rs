@@ -71,7 +71,9 @@ impl fmt::Display for WaveError {
             WaveError::NoConvergence { what, iterations } => {
                 write!(f, "{what} did not converge after {iterations} iterations")
             }
-            WaveError::InvalidTable { reason } => write!(f, "invalid paddle motion table: {reason}"),
+            WaveError::InvalidTable { reason } => {
+                write!(f, "invalid paddle motion table: {reason}")
+            }
         }
     }
 }

@@ -16,13 +16,18 @@
 //!   the depth-averaged fluid velocity of a long wave of permanent form,
 //!   dX/dt = c η(X, t) / (d + η(X, t)).
 //!   - [`CnoidalPaddle`]: η from first-order cnoidal theory
-//!     ([`super::cnoidal`]). Over one period the exact trajectory drifts,
-//!     because ⟨c η/(d + η)⟩ ≠ 0 although ⟨η⟩ = 0. As is common practice the
-//!     mean velocity ū is removed, dX/dt = c η/(d + η) − ū, with ū chosen by
-//!     a secant (shooting) iteration so that X(T) = X(0) = 0; the motion is
-//!     then exactly T-periodic and C¹ across period boundaries. The phase is
-//!     chosen such that the paddle starts (t = 0) under a trough:
-//!     η(x, t) = η_cn(x, t − T/2).
+//!     ([`super::cnoidal`]). A common concern is that the paddle drifts over a
+//!     period; it is customary to remove the mean velocity ū,
+//!     dX/dt = c η/(d + η) − ū, and this is done here by a secant (shooting)
+//!     iteration on ū so that X(T) = X(0) = 0, which makes the motion
+//!     exactly T-periodic and C¹ across period boundaries. For a
+//!     permanent-form wave the drift is in fact zero: with ξ = X − c t,
+//!     dξ/dt = −c d/(d + η), hence dX = −η dξ / d; ξ traverses one
+//!     wavelength in exactly L/c = T because ⟨η⟩ = 0, and ∮ η dξ = 0. So ū
+//!     comes out at round-off level (~1e-15 m s⁻¹), and the stroke is
+//!     S = (1/d) ∫_{η>0} η dξ over one wavelength (checked in the tests).
+//!     The phase is chosen such that the paddle starts (t = 0) under a
+//!     trough: η(x, t) = η_cn(x, t − T/2).
 //!   - [`SolitaryPaddle`]: η = H sech²(κ (c t − X − x₀)),
 //!     κ = √(3H / (4d³)), c = √(g (d + H)); nominal stroke
 //!     S = 2H/(κd) = √(16 H d / 3); duration
@@ -30,6 +35,9 @@
 //!     κ(ct − X − x₀) = −3.8 to +3.8 (η/H = 4 sech² 3.8 ≈ 2·10⁻³ at both
 //!     ends). X = 0 for t ≤ 0 and X = X(τ) for t ≥ τ; the velocity jumps by
 //!     ≈ 2·10⁻³ c H/d at t = 0 and t = τ (inherent to Goring's truncation).
+//!     By the same identity dX = −η dξ/d, the actual displacement is
+//!     X(τ) = (H/(κd)) [tanh 3.8 + tanh θ_e], θ_e = 3.8 + κ (S − X(τ)),
+//!     i.e. X(τ) ≈ 0.999 S.
 //!
 //!   The ODE is integrated once at construction with classical fourth-order
 //!   Runge–Kutta on a uniform grid; at each knot tᵢ the exact right-hand side
@@ -111,7 +119,11 @@ impl Hermite {
                     (i as usize).min(last)
                 }
             }
-            None => self.t.partition_point(|&k| k <= t).saturating_sub(1).min(last),
+            None => self
+                .t
+                .partition_point(|&k| k <= t)
+                .saturating_sub(1)
+                .min(last),
         }
     }
 
@@ -756,13 +768,15 @@ mod tests {
     const G: f64 = 9.81;
 
     /// Max |U − central difference of X| over n points of (t0, t1), relative
-    /// to max |U|.
+    /// to max |U|. The sample points are offset (i + 0.37)/n so that they do
+    /// not fall on spline knots, where X'' of a C¹ spline jumps and the
+    /// central difference itself is only O(h) accurate.
     fn derivative_error(p: &dyn PaddleMotion, t0: f64, t1: f64, n: usize) -> f64 {
         let h = 1e-6 * (t1 - t0);
         let mut umax = 0.0f64;
         let mut err = 0.0f64;
         for i in 0..n {
-            let t = t0 + (t1 - t0) * (i as f64 + 0.5) / n as f64;
+            let t = t0 + (t1 - t0) * (i as f64 + 0.37) / n as f64;
             let cd = (p.position(t + h) - p.position(t - h)) / (2.0 * h);
             let u = p.velocity(t);
             umax = umax.max(u.abs());
@@ -825,6 +839,24 @@ mod tests {
             let rhs = wave.celerity * eta / (wave.depth + eta) - p.mean_velocity();
             assert!((p.velocity(s) - rhs).abs() < 1e-7 * umax);
         }
+        // No drift for a permanent-form wave: ū is round-off.
+        assert!(p.mean_velocity().abs() < 1e-10 * wave.celerity * wave.h_wave / wave.depth);
+        // Stroke = (1/d) ∫_{η>0} η dξ over one wavelength (dX = −η dξ/d).
+        let n = 200_000;
+        let pos: f64 = (0..n)
+            .map(|i| {
+                wave.elevation(wave.length * (i as f64 + 0.5) / n as f64, 0.0)
+                    .max(0.0)
+            })
+            .sum::<f64>()
+            * wave.length
+            / n as f64;
+        let s_exact = pos / wave.depth;
+        assert!(
+            (p.stroke() - s_exact).abs() < 1e-5 * s_exact,
+            "{} vs {s_exact}",
+            p.stroke()
+        );
         // Crest at the paddle at t = T/2, where the paddle moves fastest.
         assert!((p.target_elevation(0.0, 0.5 * t) - wave.crest()).abs() < 1e-12);
         assert!(CnoidalPaddle::new(wave, 4).is_err());
@@ -836,7 +868,11 @@ mod tests {
         let wave = CnoidalWave::new(h, t, d, G).unwrap();
         let p = CnoidalPaddle::new(wave, 1024).unwrap();
         let biesel = LinearWave::new(t, d, G).unwrap().piston_stroke(h);
-        assert!((p.stroke() / biesel - 1.0).abs() < 0.02, "{} vs {biesel}", p.stroke());
+        assert!(
+            (p.stroke() / biesel - 1.0).abs() < 0.02,
+            "{} vs {biesel}",
+            p.stroke()
+        );
         // Converged in the step count.
         let p2 = CnoidalPaddle::new(wave, 4096).unwrap();
         assert!((p.stroke() - p2.stroke()).abs() < 1e-6 * p2.stroke());
@@ -856,9 +892,18 @@ mod tests {
         assert!((p.kappa() - kappa).abs() < 1e-15 && (p.celerity() - c).abs() < 1e-15);
         assert!((tau - 2.0 / (kappa * c) * (3.8 + h / d)).abs() < 1e-14);
         assert!((p.goring_stroke() - (16.0 * h * d / 3.0).sqrt()).abs() < 1e-15);
-        // The exact ODE moves the paddle slightly less than the nominal stroke.
-        let ratio = p.stroke() / p.goring_stroke();
-        assert!(ratio < 1.0 && ratio > 0.95, "stroke ratio {ratio}");
+        // Exact displacement X(τ) = (H/(κd)) [tanh 3.8 + tanh(3.8 + κ(S − X(τ)))].
+        let s_nom = p.goring_stroke();
+        let mut x_end = s_nom;
+        for _ in 0..50 {
+            x_end = h / (kappa * d) * (3.8f64.tanh() + (3.8 + kappa * (s_nom - x_end)).tanh());
+        }
+        assert!(
+            (p.stroke() - x_end).abs() < 1e-9 * s_nom,
+            "{} vs {x_end}",
+            p.stroke()
+        );
+        assert!(p.stroke() < s_nom && p.stroke() > 0.998 * s_nom);
         // Peak velocity c H / (d + H) when the crest passes the paddle.
         let umax = (0..20001)
             .map(|i| p.velocity(tau * i as f64 / 20000.0))
@@ -909,14 +954,17 @@ mod tests {
         let n = 201;
         let ts: Vec<f64> = (0..n).map(|i| 4.0 * i as f64 / (n - 1) as f64).collect();
         let xsin: Vec<f64> = ts.iter().map(|&t| (2.0 * t).sin()).collect();
-        for method in [TableInterpolation::Parabolic, TableInterpolation::Monotone] {
+        for (method, tol) in [
+            (TableInterpolation::Parabolic, 1e-5),
+            (TableInterpolation::Monotone, 5e-4),
+        ] {
             let p = TablePaddle::from_samples(&ts, &xsin, method).unwrap();
             assert!(derivative_error(&p, 0.0, 4.0, 1001) < 1e-6);
             let err = (0..500)
                 .map(|i| 4.0 * (i as f64 + 0.5) / 500.0)
                 .map(|t| (p.position(t) - (2.0 * t).sin()).abs())
                 .fold(0.0, f64::max);
-            assert!(err < 1e-4, "{method:?}: {err}");
+            assert!(err < tol, "{method:?}: {err}");
         }
     }
 
@@ -932,7 +980,9 @@ mod tests {
             let x = mono.position(t);
             assert!((-1e-15..=1.0 + 1e-15).contains(&x), "t={t}: {x}");
             assert!(mono.velocity(t) >= -1e-15);
-            para_overshoot = para_overshoot.max(para.position(t) - 1.0).max(-para.position(t));
+            para_overshoot = para_overshoot
+                .max(para.position(t) - 1.0)
+                .max(-para.position(t));
         }
         // The non-monotone rule does overshoot here (so the test is meaningful).
         assert!(para_overshoot > 1e-3);

@@ -1,0 +1,233 @@
+//! Reading case files: TOML text → table → command-line overrides → typed [`CaseSpec`] →
+//! validated [`Simulation`]. Every failure names the file, the key and the fix.
+
+use oilsph_core::{CaseSpec, Simulation};
+use std::path::{Path, PathBuf};
+
+/// A case file that cannot be used.
+#[derive(Debug, thiserror::Error)]
+#[non_exhaustive]
+pub enum CaseFileError {
+    /// The file could not be read.
+    #[error("{path}: cannot read the case file: {source}\n  fix: check the path")]
+    Read {
+        /// File.
+        path: PathBuf,
+        /// Cause.
+        source: std::io::Error,
+    },
+    /// The file is not valid TOML.
+    #[error("{path}: TOML syntax error: {message}\n  fix: correct the syntax at the place shown")]
+    Syntax {
+        /// File.
+        path: PathBuf,
+        /// Parser message, with line and column.
+        message: String,
+    },
+    /// A key is missing, unknown, of the wrong type or has a non-physical value.
+    #[error("{path}: {field}: {message}\n  fix: {fix}")]
+    Field {
+        /// File.
+        path: PathBuf,
+        /// Dotted key path.
+        field: String,
+        /// What is wrong.
+        message: String,
+        /// How to fix it.
+        fix: String,
+    },
+    /// A `--set KEY=VALUE` override is malformed.
+    #[error("{path}: override `{arg}`: {message}\n  fix: {fix}")]
+    Override {
+        /// File.
+        path: PathBuf,
+        /// The override as given.
+        arg: String,
+        /// What is wrong.
+        message: String,
+        /// How to fix it.
+        fix: String,
+    },
+}
+
+impl CaseFileError {
+    /// The key at fault, if any.
+    pub fn field(&self) -> Option<&str> {
+        match self {
+            CaseFileError::Field { field, .. } => Some(field),
+            _ => None,
+        }
+    }
+}
+
+/// A loaded case: its name, source and typed description.
+#[derive(Clone, Debug)]
+pub struct LoadedCase {
+    /// Case name (the `name` key, else the file stem).
+    pub name: String,
+    /// The file it came from.
+    pub path: PathBuf,
+    /// The description, overrides applied.
+    pub spec: CaseSpec,
+}
+
+impl LoadedCase {
+    /// Validates the case and sets the simulation up.
+    pub fn simulation(&self) -> Result<Simulation, CaseFileError> {
+        Simulation::new(&self.spec).map_err(|e| CaseFileError::Field {
+            path: self.path.clone(),
+            field: e.field,
+            message: e.message,
+            fix: e.fix,
+        })
+    }
+}
+
+/// Reads `path`, applies `overrides` (`KEY=VALUE`, KEY a dotted path, VALUE a TOML value or
+/// a bare string) and deserialises the case.
+pub fn load(path: &Path, overrides: &[String]) -> Result<LoadedCase, CaseFileError> {
+    let text = std::fs::read_to_string(path).map_err(|source| CaseFileError::Read {
+        path: path.to_path_buf(),
+        source,
+    })?;
+    parse(&text, path, overrides)
+}
+
+/// Like [`load`], from text; `path` is only used in messages and for the default name.
+pub fn parse(text: &str, path: &Path, overrides: &[String]) -> Result<LoadedCase, CaseFileError> {
+    let mut table: toml::Table =
+        text.parse()
+            .map_err(|e: toml::de::Error| CaseFileError::Syntax {
+                path: path.to_path_buf(),
+                message: e.to_string().trim_end().to_string(),
+            })?;
+    for arg in overrides {
+        apply_override(&mut table, arg).map_err(|(message, fix)| CaseFileError::Override {
+            path: path.to_path_buf(),
+            arg: arg.clone(),
+            message,
+            fix,
+        })?;
+    }
+    let spec: CaseSpec =
+        serde_path_to_error::deserialize(toml::Value::Table(table)).map_err(|e| {
+            let field = match e.path().to_string() {
+                p if p == "." => "(top level)".to_string(),
+                p => p,
+            };
+            let message = e.inner().message().to_string();
+            let fix = fix_for(&message);
+            CaseFileError::Field {
+                path: path.to_path_buf(),
+                field,
+                message,
+                fix,
+            }
+        })?;
+    let name = spec.name.clone().unwrap_or_else(|| {
+        path.file_stem()
+            .map(|s| s.to_string_lossy().into_owned())
+            .unwrap_or_else(|| "case".into())
+    });
+    Ok(LoadedCase {
+        name,
+        path: path.to_path_buf(),
+        spec,
+    })
+}
+
+fn fix_for(message: &str) -> String {
+    if message.starts_with("unknown field") {
+        "remove the key or correct its spelling (docs/case-format.md lists every key)".into()
+    } else if message.starts_with("missing field") {
+        "add the key (docs/case-format.md says what it means)".into()
+    } else if message.starts_with("invalid type") {
+        "give a value of the expected type, e.g. 1.0 for a number, \"name\" for text".into()
+    } else if message.starts_with("unknown variant") {
+        "use one of the values listed".into()
+    } else if message.starts_with("invalid length") {
+        "give one value per coordinate, e.g. [x, y]".into()
+    } else {
+        "see docs/case-format.md".into()
+    }
+}
+
+/// Sets the dotted `KEY` of `table` to `VALUE`; array elements are addressed by index
+/// (`phases.0.rho0`). Missing table keys are created.
+fn apply_override(table: &mut toml::Table, arg: &str) -> Result<(), (String, String)> {
+    let Some((key, value)) = arg.split_once('=') else {
+        return Err((
+            "expected KEY=VALUE".into(),
+            "write e.g. --set time.end=2.0".into(),
+        ));
+    };
+    let key = key.trim();
+    let value = value.trim();
+    if key.is_empty() {
+        return Err((
+            "the key is empty".into(),
+            "write e.g. --set time.end=2.0".into(),
+        ));
+    }
+    let parsed: toml::Value = match format!("v = {value}").parse::<toml::Table>() {
+        Ok(mut t) => t.remove("v").expect("parsed key"),
+        Err(_) => toml::Value::String(value.to_string()),
+    };
+    let parts: Vec<&str> = key.split('.').collect();
+    let mut root = toml::Value::Table(std::mem::take(table));
+    let result = set_path(&mut root, &parts, parsed);
+    if let toml::Value::Table(t) = root {
+        *table = t;
+    }
+    result
+}
+
+fn set_path(
+    root: &mut toml::Value,
+    parts: &[&str],
+    value: toml::Value,
+) -> Result<(), (String, String)> {
+    let mut cur = root;
+    for (k, part) in parts.iter().enumerate() {
+        let here = parts[..k].join(".");
+        let last = k + 1 == parts.len();
+        let next = match cur {
+            toml::Value::Table(t) => {
+                if last {
+                    t.insert(part.to_string(), value);
+                    return Ok(());
+                }
+                t.entry(part.to_string())
+                    .or_insert_with(|| toml::Value::Table(toml::Table::new()))
+            }
+            toml::Value::Array(a) => {
+                let idx: usize = part.parse().map_err(|_| {
+                    (
+                        format!("`{here}` is a list; `{part}` is not an index"),
+                        format!("address list elements by number, e.g. {here}.0"),
+                    )
+                })?;
+                let len = a.len();
+                let Some(elem) = a.get_mut(idx) else {
+                    return Err((
+                        format!("`{here}` has {len} elements, index {idx} is out of range"),
+                        format!("use an index below {len}"),
+                    ));
+                };
+                if last {
+                    *elem = value;
+                    return Ok(());
+                }
+                elem
+            }
+            _ => {
+                return Err((
+                    format!("`{here}` is a value, not a table"),
+                    "override the value itself, not a key below it".into(),
+                ))
+            }
+        };
+        cur = next;
+    }
+    Ok(())
+}

@@ -1,0 +1,84 @@
+//! `oilsph check`: validate a case and print what a run would do.
+
+use crate::cli::CaseArgs;
+use crate::{EXIT_INPUT, EXIT_OK};
+use oilsph_core::particles::Kind;
+use oilsph_io::case_file;
+use std::time::Instant;
+
+pub(crate) fn run(args: &CaseArgs) -> i32 {
+    let case = match case_file::load(&args.case, &args.overrides()) {
+        Ok(c) => c,
+        Err(e) => {
+            eprintln!("error: {e}");
+            return EXIT_INPUT;
+        }
+    };
+    let mut sim = match case.simulation() {
+        Ok(s) => s,
+        Err(e) => {
+            eprintln!("error: {e}");
+            return EXIT_INPUT;
+        }
+    };
+    for w in &sim.warnings {
+        println!("warning: {w}");
+    }
+    let p = sim.particles.clone();
+    let params = sim.params().clone();
+    println!("case {} ({}): valid", case.name, case.path.display());
+    let kinds = p.count_kinds();
+    println!(
+        "particles: {} total; fluid {}, wall {}, moving {}, body {}",
+        p.len(),
+        kinds[0],
+        kinds[1],
+        kinds[2],
+        kinds[3]
+    );
+    for (k, ph) in params.phases.iter().enumerate() {
+        let n = p
+            .phase
+            .iter()
+            .zip(p.kind.iter())
+            .filter(|(&q, &kd)| q as usize == k && kd == Kind::Fluid)
+            .count();
+        println!(
+            "phase {}: {} fluid particles, rho0 = {} kg/m3, c0 = {:.3} m/s, B = {:.1} Pa, gamma = {}, mu = {} Pa s",
+            ph.name, n, ph.eos.rho0, ph.c0, ph.eos.b, ph.eos.gamma, ph.mu
+        );
+    }
+    println!(
+        "dx = {} m, h = {:.6} m (h/dx = {:.4}), integrator {:?}",
+        params.dx,
+        params.h,
+        params.h / params.dx,
+        case.spec.time.integrator
+    );
+    let dt = sim.estimate_dt();
+    let end = case.spec.time.end;
+    let steps = (end / dt).ceil();
+    // Time a few real steps to estimate the run time.
+    let probe = 3;
+    let t0 = Instant::now();
+    let mut ok = true;
+    for _ in 0..probe {
+        if sim.step().is_err() {
+            ok = false;
+            break;
+        }
+    }
+    let per_step = t0.elapsed().as_secs_f64() / probe as f64;
+    println!("estimated dt = {dt:.4e} s, steps to t = {end} s: {steps:.0}");
+    if ok {
+        println!(
+            "estimated run time: {:.0} s with {} threads ({:.2} M particle-steps/s measured over {probe} steps)",
+            per_step * steps,
+            rayon::current_num_threads(),
+            p.len() as f64 / per_step / 1e6
+        );
+    } else {
+        println!("warning: the case went unstable within {probe} steps");
+    }
+    EXIT_OK
+}

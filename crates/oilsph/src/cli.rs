@@ -1,0 +1,87 @@
+//! Command-line arguments.
+
+use clap::{Args, Parser, Subcommand};
+use std::path::PathBuf;
+
+/// oilsph: two-phase SPH for oil in water, waves, beaches and booms.
+#[derive(Debug, Parser)]
+#[command(name = "oilsph", version, about, long_about = None)]
+pub struct Cli {
+    /// Number of threads (default: all cores). Results do not depend on it.
+    #[arg(long, global = true)]
+    pub threads: Option<usize>,
+    /// What to do.
+    #[command(subcommand)]
+    pub command: Command,
+}
+
+/// The commands.
+#[derive(Debug, Subcommand)]
+pub enum Command {
+    /// Run a case: snapshots (VTK + .pvd), diagnostics.csv and run.json in the output folder.
+    Run(RunArgs),
+    /// Validate a case and print particle counts, h, c0, Δt and an estimated run time.
+    Check(CaseArgs),
+    /// Measure the speed of a case: particle-steps per second and memory per particle.
+    Bench(BenchArgs),
+}
+
+/// A case file and overrides, common to every command.
+#[derive(Debug, Args, Clone)]
+pub struct CaseArgs {
+    /// The case file (TOML), e.g. cases/dam_break_2d.toml.
+    pub case: PathBuf,
+    /// Particle spacing dx (m), overriding resolution.dx.
+    #[arg(long)]
+    pub dx: Option<f64>,
+    /// End time (s), overriding time.end.
+    #[arg(long)]
+    pub end_time: Option<f64>,
+    /// Override any case key: KEY is a dotted path (e.g. physics.artificial_viscosity,
+    /// phases.0.c0), VALUE a TOML value. Repeatable.
+    #[arg(long = "set", value_name = "KEY=VALUE")]
+    pub set: Vec<String>,
+}
+
+impl CaseArgs {
+    /// All overrides as KEY=VALUE strings, the shortcuts first.
+    pub fn overrides(&self) -> Vec<String> {
+        let mut v = Vec::new();
+        if let Some(dx) = self.dx {
+            v.push(format!("resolution.dx={dx:?}"));
+        }
+        if let Some(t) = self.end_time {
+            v.push(format!("time.end={t:?}"));
+        }
+        v.extend(self.set.iter().cloned());
+        v
+    }
+}
+
+/// Arguments of `oilsph run`.
+#[derive(Debug, Args)]
+pub struct RunArgs {
+    /// Case and overrides.
+    #[command(flatten)]
+    pub case: CaseArgs,
+    /// Output folder (default: out/<case name>).
+    #[arg(long)]
+    pub out: Option<PathBuf>,
+    /// Resume from the checkpoint in the output folder.
+    #[arg(long)]
+    pub resume: bool,
+    /// No progress bar.
+    #[arg(long)]
+    pub quiet: bool,
+}
+
+/// Arguments of `oilsph bench`.
+#[derive(Debug, Args)]
+pub struct BenchArgs {
+    /// Case and overrides.
+    #[command(flatten)]
+    pub case: CaseArgs,
+    /// Number of steps (default: run to the case's end time).
+    #[arg(long)]
+    pub steps: Option<u64>,
+}

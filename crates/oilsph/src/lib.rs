@@ -1,0 +1,65 @@
+//! The oilsph command-line interface. The binary only calls [`run`], which parses the
+//! arguments, runs the command and returns the exit code:
+//! 0 success, 1 unstable run or failed validation, 2 bad input, 130 interrupted.
+
+#![warn(missing_docs)]
+
+mod bench;
+mod check;
+mod cli;
+mod run_case;
+
+use clap::Parser;
+pub use cli::{CaseArgs, Cli, Command};
+use std::ffi::OsString;
+
+/// Exit code of a successful command.
+pub const EXIT_OK: i32 = 0;
+/// Exit code of an unstable run or a failed validation.
+pub const EXIT_FAILED: i32 = 1;
+/// Exit code of bad input (case file, options).
+pub const EXIT_INPUT: i32 = 2;
+/// Exit code of an interrupted run.
+pub const EXIT_INTERRUPTED: i32 = 130;
+
+/// Runs the command line `args` (program name first) and returns the exit code.
+pub fn run<I, T>(args: I) -> i32
+where
+    I: IntoIterator<Item = T>,
+    T: Into<OsString> + Clone,
+{
+    let cli = match Cli::try_parse_from(args) {
+        Ok(c) => c,
+        Err(e) => {
+            let code = if e.use_stderr() { EXIT_INPUT } else { EXIT_OK };
+            let _ = e.print();
+            return code;
+        }
+    };
+    if let Some(n) = cli.threads {
+        if n == 0 {
+            eprintln!("error: --threads must be at least 1");
+            return EXIT_INPUT;
+        }
+        if let Err(e) = rayon::ThreadPoolBuilder::new()
+            .num_threads(n)
+            .build_global()
+        {
+            eprintln!("error: cannot set up {n} threads: {e}");
+            return EXIT_INPUT;
+        }
+    }
+    match cli.command {
+        Command::Run(a) => run_case::run(&a),
+        Command::Check(a) => check::run(&a),
+        Command::Bench(a) => bench::run(&a),
+    }
+}
+
+/// Peak resident memory of this process in bytes (Linux: VmHWM), if known.
+pub fn peak_memory_bytes() -> Option<u64> {
+    let status = std::fs::read_to_string("/proc/self/status").ok()?;
+    let line = status.lines().find(|l| l.starts_with("VmHWM:"))?;
+    let kb: u64 = line.split_whitespace().nth(1)?.parse().ok()?;
+    Some(kb * 1024)
+}
