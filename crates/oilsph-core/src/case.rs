@@ -161,45 +161,48 @@ pub struct PhaseSpec {
     pub mu: Real,
 }
 
-/// A region filled with fluid of one phase on the particle lattice.
+/// The shape of a fluid region.
+#[derive(Clone, Copy, Debug, Serialize, Deserialize, PartialEq, Eq)]
+#[serde(rename_all = "snake_case")]
+pub enum ShapeKind {
+    /// Axis-aligned rectangle: `min`, `max`.
+    Rectangle,
+    /// Disc: `center`, `radius`.
+    Circle,
+    /// Simple polygon: `points` (vertices in order).
+    Polygon,
+}
+
+/// A region filled with fluid of one phase on the particle lattice. Which of the geometric
+/// keys are needed depends on `shape`; the others must be absent.
 #[derive(Clone, Debug, Serialize, Deserialize, PartialEq)]
-#[serde(tag = "shape", rename_all = "snake_case", deny_unknown_fields)]
-pub enum RegionSpec {
-    /// Axis-aligned rectangle.
-    Rectangle {
-        /// Phase name.
-        phase: String,
-        /// Lower corner (m).
-        min: Coords,
-        /// Upper corner (m).
-        max: Coords,
-    },
-    /// Circle (disc).
-    Circle {
-        /// Phase name.
-        phase: String,
-        /// Centre (m).
-        center: Coords,
-        /// Radius (m).
-        radius: Real,
-    },
-    /// Simple polygon (vertices in order).
-    Polygon {
-        /// Phase name.
-        phase: String,
-        /// Vertices (m).
-        points: Vec<Coords>,
-    },
+#[serde(deny_unknown_fields)]
+pub struct RegionSpec {
+    /// Shape.
+    pub shape: ShapeKind,
+    /// Phase name.
+    pub phase: String,
+    /// Rectangle: lower corner (m).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub min: Option<Coords>,
+    /// Rectangle: upper corner (m).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub max: Option<Coords>,
+    /// Circle: centre (m).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub center: Option<Coords>,
+    /// Circle: radius (m).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub radius: Option<Real>,
+    /// Polygon: vertices (m).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub points: Option<Vec<Coords>>,
 }
 
 impl RegionSpec {
     /// The phase name of the region.
     pub fn phase(&self) -> &str {
-        match self {
-            RegionSpec::Rectangle { phase, .. }
-            | RegionSpec::Circle { phase, .. }
-            | RegionSpec::Polygon { phase, .. } => phase,
-        }
+        &self.phase
     }
 }
 

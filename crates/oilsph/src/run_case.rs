@@ -91,7 +91,12 @@ pub fn execute(
         eprintln!("warning: {w}");
     }
     let spec = &case.spec;
-    let case_json = serde_json::to_string(spec)?;
+    // The checkpoint must belong to the same case; the end time may change (extend a run).
+    let case_json = {
+        let mut s = spec.clone();
+        s.time.end = 0.0;
+        serde_json::to_string(&s)?
+    };
     let phases: Vec<String> = sim.params().phases.iter().map(|p| p.name.clone()).collect();
     let end = spec.time.end;
     let snap_iv = spec.output.interval.unwrap_or(end / defaults::SNAPSHOTS);

@@ -220,3 +220,163 @@ fn boundary_particle<K: Kernel>(
     }
     (Vector::ZERO, drho, RateInfo::default())
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::eos::Tait;
+    use crate::kernel::WendlandC2;
+    use crate::particles::{NewParticle, ParticleScratch};
+    use crate::physics::PhaseParams;
+
+    /// A jittered lattice of fluid particles with pseudo-random velocities and densities.
+    fn blob(n_side: usize, dx: Real, two_phases: bool) -> Particles {
+        let mut p = Particles::default();
+        let mut seed: u64 = 12345;
+        let mut rnd = || {
+            seed = seed
+                .wrapping_mul(6364136223846793005)
+                .wrapping_add(1442695040888963407);
+            ((seed >> 11) as Real / (1u64 << 53) as Real) - 0.5
+        };
+        for i in 0..n_side {
+            for j in 0..n_side {
+                let pos = Vector::new(
+                    (i as Real + 0.5 + 0.3 * rnd()) * dx,
+                    (j as Real + 0.5 + 0.3 * rnd()) * dx,
+                );
+                let phase = if two_phases && i > n_side / 2 { 1 } else { 0 };
+                p.push(NewParticle {
+                    pos,
+                    vel: Vector::new(rnd(), rnd()),
+                    rho: 1000.0 * (1.0 + 0.01 * rnd()),
+                    mass: if phase == 1 { 0.08 } else { 0.1 },
+                    phase,
+                    kind: Kind::Fluid,
+                    group: 0,
+                });
+            }
+        }
+        p
+    }
+
+    fn params(laminar: LaminarModel, alpha: Real) -> SphParams {
+        let phase = |name: &str, rho0: Real, mu: Real| PhaseParams {
+            name: name.into(),
+            eos: Tait::from_sound_speed(rho0, 20.0, 7.0),
+            c0: 20.0,
+            mu,
+        };
+        SphParams {
+            h: 0.013,
+            dx: 0.01,
+            gravity: Vector::ZERO,
+            alpha,
+            laminar,
+            diffusion: DiffusionModel::None,
+            delta: 0.1,
+            shepard_every: 0,
+            phases: vec![phase("water", 1000.0, 1e-3), phase("oil", 800.0, 5e-2)],
+        }
+    }
+
+    fn total_momentum_rate(laminar: LaminarModel, alpha: Real, two_phases: bool) -> (Real, Real) {
+        let mut p = blob(20, 0.01, two_phases);
+        let prm = params(laminar, alpha);
+        let kernel = WendlandC2::new(prm.h);
+        let mut grid = CellGrid::new(Vector::splat(-0.05), Vector::splat(0.3), kernel.support());
+        let perm = grid.sort(&p.pos).to_vec();
+        p.reorder(&perm, &mut ParticleScratch::default());
+        update_pressure(&mut p, &prm);
+        let mut out = Rates::default();
+        compute(&kernel, &prm, &grid, &p, &mut out);
+        let mut sum = Vector::ZERO;
+        let mut scale = 0.0;
+        for i in 0..p.len() {
+            sum += out.acc[i] * p.mass[i];
+            scale += (out.acc[i] * p.mass[i]).length();
+        }
+        (sum.length(), scale)
+    }
+
+    #[test]
+    fn pair_forces_conserve_momentum() {
+        for (laminar, alpha) in [
+            (LaminarModel::None, 0.0),
+            (LaminarModel::None, 0.1),
+            (LaminarModel::Morris, 0.0),
+            (LaminarModel::Cleary, 0.05),
+        ] {
+            for two in [false, true] {
+                let (sum, scale) = total_momentum_rate(laminar, alpha, two);
+                assert!(scale > 1e-6, "no forces at all");
+                assert!(
+                    sum < 1e-12 * scale,
+                    "{laminar:?} α={alpha}: |Σ m a| = {sum:e} of {scale:e}"
+                );
+            }
+        }
+    }
+
+    #[test]
+    fn uniform_state_has_no_density_rate_and_gravity_only() {
+        // A uniform lattice at rest: continuity gives zero, momentum gives g in the interior.
+        let dx = 0.01;
+        let mut p = Particles::default();
+        for i in 0..30 {
+            for j in 0..30 {
+                p.push(NewParticle {
+                    pos: Vector::new((i as Real + 0.5) * dx, (j as Real + 0.5) * dx),
+                    vel: Vector::new(0.3, -0.2),
+                    rho: 1000.0,
+                    mass: 0.1,
+                    phase: 0,
+                    kind: Kind::Fluid,
+                    group: 0,
+                });
+            }
+        }
+        let mut prm = params(LaminarModel::Morris, 0.1);
+        prm.gravity = Vector::new(0.0, -9.81);
+        prm.phases[0].eos = Tait::from_sound_speed(1000.0, 20.0, 7.0);
+        let kernel = WendlandC2::new(prm.h);
+        let mut grid = CellGrid::new(Vector::splat(-0.05), Vector::splat(0.4), kernel.support());
+        let perm = grid.sort(&p.pos).to_vec();
+        p.reorder(&perm, &mut ParticleScratch::default());
+        update_pressure(&mut p, &prm);
+        let mut out = Rates::default();
+        compute(&kernel, &prm, &grid, &p, &mut out);
+        for i in 0..p.len() {
+            assert!(out.drho[i].abs() < 1e-9, "dρ/dt = {}", out.drho[i]);
+            assert!((out.acc[i] - prm.gravity).length() < 1e-9);
+        }
+    }
+
+    #[test]
+    fn pressure_pushes_from_high_to_low() {
+        // Two particles, the left one compressed: the right one is pushed to +x.
+        let mut p = Particles::default();
+        for (x, rho) in [(0.0, 1010.0), (0.01, 1000.0)] {
+            p.push(NewParticle {
+                pos: Vector::new(x, 0.0),
+                vel: Vector::ZERO,
+                rho,
+                mass: 0.1,
+                phase: 0,
+                kind: Kind::Fluid,
+                group: 0,
+            });
+        }
+        let prm = params(LaminarModel::None, 0.0);
+        let kernel = WendlandC2::new(prm.h);
+        let mut grid = CellGrid::new(Vector::splat(-0.1), Vector::splat(0.1), kernel.support());
+        let perm = grid.sort(&p.pos).to_vec();
+        p.reorder(&perm, &mut ParticleScratch::default());
+        update_pressure(&mut p, &prm);
+        let mut out = Rates::default();
+        compute(&kernel, &prm, &grid, &p, &mut out);
+        let right = (0..2).find(|&i| p.pos[i].x > 0.005).unwrap();
+        assert!(out.acc[right].x > 0.0);
+        assert!(out.acc[1 - right].x < 0.0);
+    }
+}

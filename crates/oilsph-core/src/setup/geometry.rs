@@ -84,20 +84,45 @@ pub fn offset_polyline(points: &[Vector], closed: bool, dist: Real, sign: Real) 
         .collect()
 }
 
-/// Points along a polyline spaced as close to `dx` as each segment allows, vertices included.
+/// Points along a polyline at spacing `dx`, vertices included.
+///
+/// Segments between two corners (interior vertices) get the spacing closest to `dx` that
+/// fits a whole number of intervals. A segment that ends at a free end of an open polyline
+/// is stepped at exactly `dx` from its corner, so that wall particles line up with the
+/// fluid lattice (a side wall rising from a bed corner has its particles at the heights of
+/// the fluid rows) and the remainder, less than `dx`, is left at the free end.
 pub fn discretise_polyline(points: &[Vector], closed: bool, dx: Real) -> Vec<Vector> {
     let mut out = Vec::new();
     let segs = segments(points, closed);
-    for (a, b) in &segs {
+    let nseg = segs.len();
+    for (k, (a, b)) in segs.iter().enumerate() {
+        let a_free = !closed && k == 0;
+        let b_free = !closed && k + 1 == nseg;
         let len = a.distance(*b);
-        let n = ((len / dx).round() as usize).max(1);
-        for m in 0..n {
-            out.push(*a + (*b - *a) * (m as Real / n as Real));
-        }
-    }
-    if !closed {
-        if let Some(last) = points.last() {
-            out.push(*last);
+        let dir = (*b - *a) / len;
+        let steps = ((len / dx) * (1.0 + 1e-9)).floor() as usize;
+        match (a_free, b_free) {
+            (false, true) if nseg > 1 => {
+                // From the corner a towards the free end b, at exactly dx.
+                for m in 0..=steps {
+                    out.push(*a + dir * (m as Real * dx));
+                }
+            }
+            (true, false) => {
+                // From the free end a to the corner b, measured back from b at exactly dx.
+                for m in (1..=steps).rev() {
+                    out.push(*b - dir * (m as Real * dx));
+                }
+            }
+            _ => {
+                let n = ((len / dx).round() as usize).max(1);
+                for m in 0..n {
+                    out.push(*a + (*b - *a) * (m as Real / n as Real));
+                }
+                if b_free {
+                    out.push(*b);
+                }
+            }
         }
     }
     out
@@ -146,8 +171,14 @@ mod tests {
             );
         }
         let pts = discretise_polyline(&off, false, 0.01);
-        // Segments of 3.005, 4.01 and 3.005 m at ≈ 0.01 m, and the final vertex.
-        assert_eq!(pts.len(), 301 + 401 + 301 + 1);
+        // Side walls stepped at exactly dx from the bed corners (300 + 301 points), the
+        // bed between the corners in 401 intervals of 0.01 m.
+        assert_eq!(pts.len(), 300 + 401 + 301);
+        // Side-wall particles sit at the heights of the fluid rows (j + ½) dx.
+        for p in &pts[..300] {
+            let row = p.y / 0.01 - 0.5;
+            assert!((row - row.round()).abs() < 1e-6, "y = {}", p.y);
+        }
         for w in pts.windows(2) {
             let d = w[0].distance(w[1]);
             assert!((d - 0.01).abs() < 1e-4, "spacing {d}");

@@ -11,7 +11,7 @@
 pub mod geometry;
 pub mod hydrostatic;
 
-use crate::case::{defaults, CaseSpec, RegionSpec, SmoothingRule, WallSide};
+use crate::case::{defaults, CaseSpec, RegionSpec, ShapeKind, SmoothingRule, WallSide};
 use crate::eos::Tait;
 use crate::math::{cell_volume, vector, Coords, Real, Vector, DIM};
 use crate::particles::{Kind, NewParticle, Particles};
@@ -103,10 +103,10 @@ pub fn build(case: &CaseSpec) -> Result<Setup, CaseError> {
         }
         (Some(f), None) => {
             check(
-                f.is_finite() && (0.5..=4.0).contains(&f),
+                f.is_finite() && (1.0..=4.0).contains(&f),
                 "resolution.h_factor",
-                format!("h/dx must lie between 0.5 and 4, got {f}"),
-                "use a value such as 1.3 (the paper's rule) or 1.4142",
+                format!("h/dx must lie between 1 and 4, got {f}"),
+                "use a value such as 1.3011 (the paper's rule, also the default) or 1.4142",
             )?;
             f
         }
@@ -329,50 +329,15 @@ pub fn build(case: &CaseSpec) -> Result<Setup, CaseError> {
         "add a [[fluid]] table, e.g. shape = \"rectangle\", phase = \"water\", min, max",
     )?;
     let mut region_phase = Vec::new();
+    let mut shapes: Vec<Shape> = Vec::new();
     let mut bb_min = Vector::splat(Real::INFINITY);
     let mut bb_max = Vector::splat(Real::NEG_INFINITY);
     for (k, reg) in case.fluid.iter().enumerate() {
         let f = |name: &str| format!("fluid[{k}].{name}");
         region_phase.push(phase_index(reg.phase(), f("phase"))?);
-        let (lo, hi) = match reg {
-            RegionSpec::Rectangle { min, max, .. } => {
-                check(
-                    coords_finite(min) && coords_finite(max) && (0..DIM).all(|d| min[d] < max[d]),
-                    f("min"),
-                    format!("min {min:?} must be below max {max:?} in every direction"),
-                    "give the lower and upper corners of the rectangle in m",
-                )?;
-                (vector(*min), vector(*max))
-            }
-            RegionSpec::Circle { center, radius, .. } => {
-                check(
-                    coords_finite(center) && finite_positive(*radius),
-                    f("radius"),
-                    format!("must be a positive radius in m, got {radius}"),
-                    "e.g. radius = 0.25",
-                )?;
-                let c = vector(*center);
-                (c - Vector::splat(*radius), c + Vector::splat(*radius))
-            }
-            RegionSpec::Polygon { points, .. } => {
-                check(
-                    points.len() >= 3 && points.iter().all(coords_finite),
-                    f("points"),
-                    format!(
-                        "a polygon needs at least 3 finite vertices, got {}",
-                        points.len()
-                    ),
-                    "list the vertices in order, e.g. points = [[0,0],[1,0],[0,1]]",
-                )?;
-                let mut lo = Vector::splat(Real::INFINITY);
-                let mut hi = Vector::splat(Real::NEG_INFINITY);
-                for p in points {
-                    lo = lo.min(vector(*p));
-                    hi = hi.max(vector(*p));
-                }
-                (lo, hi)
-            }
-        };
+        let shape = region_shape(k, reg)?;
+        let (lo, hi) = shape.bounds();
+        shapes.push(shape);
         if !(inside_domain(lo) && inside_domain(hi)) {
             return Err(CaseError::new(
                 format!("fluid[{k}]"),
@@ -383,28 +348,6 @@ pub fn build(case: &CaseSpec) -> Result<Setup, CaseError> {
         bb_min = bb_min.min(lo);
         bb_max = bb_max.max(hi);
     }
-
-    // Region membership: last region containing the point wins.
-    let region_contains = |reg: &RegionSpec, p: Vector| -> bool {
-        match reg {
-            RegionSpec::Rectangle { min, max, .. } => {
-                (0..DIM).all(|d| p[d] >= min[d] && p[d] < max[d])
-            }
-            RegionSpec::Circle { center, radius, .. } => p.distance(vector(*center)) < *radius,
-            RegionSpec::Polygon { points, .. } => {
-                let poly: Vec<Vector> = points.iter().map(|c| vector(*c)).collect();
-                point_in_polygon(p, &poly)
-            }
-        }
-    };
-    let polys: Vec<Option<Vec<Vector>>> = case
-        .fluid
-        .iter()
-        .map(|r| match r {
-            RegionSpec::Polygon { points, .. } => Some(points.iter().map(|c| vector(*c)).collect()),
-            _ => None,
-        })
-        .collect();
 
     // --- walls (validated before the fluid so that fluid next to walls can be removed)
     let mut wall_lines: Vec<(usize, Vec<Vector>, bool)> = Vec::new();
@@ -461,12 +404,9 @@ pub fn build(case: &CaseSpec) -> Result<Setup, CaseError> {
         for ix in imin[0]..imax[0] {
             let p = Vector::new((ix as Real + 0.5) * dx, (iy as Real + 0.5) * dx);
             let mut owner = None;
-            for (k, reg) in case.fluid.iter().enumerate().rev() {
-                let inside = match (&polys[k], reg) {
-                    (Some(poly), _) => point_in_polygon(p, poly),
-                    (None, r) => region_contains(r, p),
-                };
-                if inside {
+            // The last region containing the point wins.
+            for (k, shape) in shapes.iter().enumerate().rev() {
+                if shape.contains(p) {
                     owner = Some(k);
                     break;
                 }
@@ -613,4 +553,124 @@ pub fn build(case: &CaseSpec) -> Result<Setup, CaseError> {
         domain_max,
         warnings,
     })
+}
+
+/// A validated fluid region.
+#[derive(Clone, Debug)]
+enum Shape {
+    Rectangle(Vector, Vector),
+    Circle(Vector, Real),
+    Polygon(Vec<Vector>),
+}
+
+impl Shape {
+    fn bounds(&self) -> (Vector, Vector) {
+        match self {
+            Shape::Rectangle(a, b) => (*a, *b),
+            Shape::Circle(c, r) => (*c - Vector::splat(*r), *c + Vector::splat(*r)),
+            Shape::Polygon(pts) => pts.iter().fold(
+                (
+                    Vector::splat(Real::INFINITY),
+                    Vector::splat(Real::NEG_INFINITY),
+                ),
+                |(lo, hi), p| (lo.min(*p), hi.max(*p)),
+            ),
+        }
+    }
+
+    fn contains(&self, p: Vector) -> bool {
+        match self {
+            Shape::Rectangle(a, b) => (0..DIM).all(|d| p[d] >= a[d] && p[d] < b[d]),
+            Shape::Circle(c, r) => p.distance(*c) < *r,
+            Shape::Polygon(pts) => point_in_polygon(p, pts),
+        }
+    }
+}
+
+/// Checks that region `k` has exactly the keys its shape needs, with sane values.
+fn region_shape(k: usize, reg: &RegionSpec) -> Result<Shape, CaseError> {
+    let f = |name: &str| format!("fluid[{k}].{name}");
+    let shape_name = match reg.shape {
+        ShapeKind::Rectangle => "rectangle",
+        ShapeKind::Circle => "circle",
+        ShapeKind::Polygon => "polygon",
+    };
+    let needed: &[&str] = match reg.shape {
+        ShapeKind::Rectangle => &["min", "max"],
+        ShapeKind::Circle => &["center", "radius"],
+        ShapeKind::Polygon => &["points"],
+    };
+    let present = [
+        ("min", reg.min.is_some()),
+        ("max", reg.max.is_some()),
+        ("center", reg.center.is_some()),
+        ("radius", reg.radius.is_some()),
+        ("points", reg.points.is_some()),
+    ];
+    for (key, is) in present {
+        if is && !needed.contains(&key) {
+            return Err(CaseError::new(
+                f(key),
+                format!("is not used by shape \"{shape_name}\""),
+                format!(
+                    "a {shape_name} takes {}; remove {key}",
+                    needed.join(" and ")
+                ),
+            ));
+        }
+        if !is && needed.contains(&key) {
+            return Err(CaseError::new(
+                f(key),
+                format!(
+                    "is missing: shape \"{shape_name}\" needs {}",
+                    needed.join(" and ")
+                ),
+                format!("add {key}"),
+            ));
+        }
+    }
+    match reg.shape {
+        ShapeKind::Rectangle => {
+            let (min, max) = (reg.min.unwrap_or_default(), reg.max.unwrap_or_default());
+            check(
+                coords_finite(&min) && coords_finite(&max) && (0..DIM).all(|d| min[d] < max[d]),
+                f("min"),
+                format!("min {min:?} must be below max {max:?} in every direction"),
+                "give the lower and upper corners of the rectangle in m",
+            )?;
+            Ok(Shape::Rectangle(vector(min), vector(max)))
+        }
+        ShapeKind::Circle => {
+            let (c, r) = (
+                reg.center.unwrap_or_default(),
+                reg.radius.unwrap_or_default(),
+            );
+            check(
+                coords_finite(&c),
+                f("center"),
+                format!("must be finite, got {c:?}"),
+                "give the centre in m, e.g. center = [0.5, 0.5]",
+            )?;
+            check(
+                finite_positive(r),
+                f("radius"),
+                format!("must be a positive radius in m, got {r}"),
+                "e.g. radius = 0.25",
+            )?;
+            Ok(Shape::Circle(vector(c), r))
+        }
+        ShapeKind::Polygon => {
+            let pts = reg.points.clone().unwrap_or_default();
+            check(
+                pts.len() >= 3 && pts.iter().all(coords_finite),
+                f("points"),
+                format!(
+                    "a polygon needs at least 3 finite vertices, got {}",
+                    pts.len()
+                ),
+                "list the vertices in order, e.g. points = [[0,0],[1,0],[0,1]]",
+            )?;
+            Ok(Shape::Polygon(pts.iter().map(|c| vector(*c)).collect()))
+        }
+    }
 }

@@ -1,0 +1,1018 @@
+//! Malformed case files and the errors they must give.
+//!
+//! Each row is a whole case file as an inline string, optional `--set` overrides, the stage
+//! that must reject it (TOML parsing, overrides and deserialisation in
+//! [`oilsph_io::case_file::parse`], or validation in [`LoadedCase::simulation`]) and the
+//! fragments the error message must contain: the key path and a word of the message.
+//! Every error must in addition name the file (`bad.toml`) and say how to fix it (`fix`),
+//! as `docs/case-format.md` promises.
+//!
+//! Every row is its own `#[test]` (named after the row), so a failing row does not hide the
+//! others. The positive controls at the end load valid cases, so that a broken parser
+//! cannot pass for a correct rejection.
+
+use oilsph_core::integrate::Scheme;
+use oilsph_core::particles::Kind;
+use oilsph_io::case_file::{parse, CaseFileError, LoadedCase};
+use std::path::Path;
+
+/// The file name every error must contain.
+const FILE: &str = "bad.toml";
+
+/// Which stage must reject the case.
+#[derive(Clone, Copy, Debug, PartialEq)]
+enum Stage {
+    /// `case_file::parse`: TOML syntax, `--set` overrides, unknown/missing keys, types.
+    Parse,
+    /// `LoadedCase::simulation`: values that are well typed but cannot be run.
+    Validate,
+}
+
+/// One malformed case.
+struct Row {
+    /// The case file.
+    text: &'static str,
+    /// `--set` overrides, as `KEY=VALUE` strings.
+    overrides: &'static [&'static str],
+    /// The stage that must reject it.
+    stage: Stage,
+    /// Fragments the error message must contain (besides the file name and "fix").
+    expect: &'static [&'static str],
+}
+
+/// A valid minimal case: one water box in a tank of three walls. The malformed rows are
+/// small edits of it, so that each is wrong in exactly one way.
+const VALID: &str = r#"
+name = "minimal"
+
+[domain]
+min = [-0.1, -0.1]
+max = [1.1, 1.1]
+
+[resolution]
+dx = 0.05
+
+[[phases]]
+name = "water"
+rho0 = 1000.0
+c0 = 20.0
+
+[[fluid]]
+shape = "rectangle"
+phase = "water"
+min = [0.0, 0.0]
+max = [1.0, 0.5]
+
+[[walls]]
+points = [[0.0, 1.0], [0.0, 0.0], [1.0, 0.0], [1.0, 1.0]]
+
+[time]
+end = 0.1
+"#;
+
+/// Runs a row: the error must come from the expected stage and contain every fragment,
+/// the file name and "fix".
+fn check_row(name: &str, row: &Row) {
+    let overrides: Vec<String> = row.overrides.iter().map(|s| s.to_string()).collect();
+    let parsed = parse(row.text, Path::new(FILE), &overrides);
+    let message = match (parsed, row.stage) {
+        (Err(e), Stage::Parse) => e.to_string(),
+        (Err(e), Stage::Validate) => panic!(
+            "row `{name}`: expected the case to parse and fail validation, but parsing failed:\n{e}"
+        ),
+        (Ok(case), stage) => match (case.simulation(), stage) {
+            (Err(e), Stage::Validate) => e.to_string(),
+            (Err(e), Stage::Parse) => panic!(
+                "row `{name}`: expected parsing to fail, but it passed and validation failed:\n{e}"
+            ),
+            (Ok(_), _) => panic!("row `{name}`: the malformed case was accepted"),
+        },
+    };
+    let missing: Vec<&str> = row
+        .expect
+        .iter()
+        .copied()
+        .chain([FILE, "fix"])
+        .filter(|frag| !message.contains(frag))
+        .collect();
+    assert!(
+        missing.is_empty(),
+        "row `{name}`: the error message\n---\n{message}\n---\nlacks {missing:?}"
+    );
+}
+
+/// Declares the table: `all_rows()` lists every row, and `row::<name>` tests each one.
+macro_rules! rows {
+    ($($name:ident: $row:expr,)*) => {
+        fn all_rows() -> Vec<(&'static str, Row)> {
+            vec![$((stringify!($name), $row)),*]
+        }
+
+        mod row {
+            use super::*;
+            $(
+                #[test]
+                fn $name() {
+                    check_row(stringify!($name), &$row);
+                }
+            )*
+        }
+    };
+}
+
+rows! {
+    // ---- TOML itself
+    toml_syntax_error: Row {
+        text: r#"
+[domain
+min = [-0.1, -0.1]
+max = [1.1, 1.1]
+"#,
+        overrides: &[],
+        stage: Stage::Parse,
+        expect: &["TOML syntax error", "line 2"],
+    },
+
+    // ---- keys: unknown, missing, wrong type, unknown variant
+    unknown_key_top_level: Row {
+        text: r#"
+name = "minimal"
+titel = "a misspelt key"
+
+[domain]
+min = [-0.1, -0.1]
+max = [1.1, 1.1]
+
+[resolution]
+dx = 0.05
+
+[[phases]]
+name = "water"
+rho0 = 1000.0
+c0 = 20.0
+
+[[fluid]]
+shape = "rectangle"
+phase = "water"
+min = [0.0, 0.0]
+max = [1.0, 0.5]
+
+[time]
+end = 0.1
+"#,
+        overrides: &[],
+        stage: Stage::Parse,
+        expect: &["titel: unknown field `titel`", "expected one of `name`"],
+    },
+
+    unknown_key_in_table: Row {
+        text: r#"
+[domain]
+min = [-0.1, -0.1]
+max = [1.1, 1.1]
+
+[resolution]
+dx = 0.05
+
+[[phases]]
+name = "water"
+rho0 = 1000.0
+c0 = 20.0
+
+[[fluid]]
+shape = "rectangle"
+phase = "water"
+min = [0.0, 0.0]
+max = [1.0, 0.5]
+
+[physics]
+artifical_viscosity = 0.05
+
+[time]
+end = 0.1
+"#,
+        overrides: &[],
+        stage: Stage::Parse,
+        expect: &["physics", "unknown field", "artifical_viscosity"],
+    },
+
+    unknown_key_in_region: Row {
+        text: r#"
+[domain]
+min = [-0.1, -0.1]
+max = [1.1, 1.1]
+
+[resolution]
+dx = 0.05
+
+[[phases]]
+name = "water"
+rho0 = 1000.0
+c0 = 20.0
+
+[[fluid]]
+shape = "rectangle"
+phase = "water"
+min = [0.0, 0.0]
+max = [1.0, 0.5]
+radius = 0.3
+
+[time]
+end = 0.1
+"#,
+        overrides: &[],
+        stage: Stage::Parse,
+        // The key is only in the message: the path stops at the region (`fluid[0]`), unlike
+        // `physics.artifical_viscosity` for a table.
+        expect: &["fluid[0]", "unknown field `radius`", "expected one of `phase`, `min`, `max`"],
+    },
+
+    missing_resolution_dx: Row {
+        text: r#"
+[domain]
+min = [-0.1, -0.1]
+max = [1.1, 1.1]
+
+[resolution]
+h_factor = 1.3
+
+[[phases]]
+name = "water"
+rho0 = 1000.0
+c0 = 20.0
+
+[[fluid]]
+shape = "rectangle"
+phase = "water"
+min = [0.0, 0.0]
+max = [1.0, 0.5]
+
+[time]
+end = 0.1
+"#,
+        overrides: &[],
+        stage: Stage::Parse,
+        expect: &["resolution", "missing field", "`dx`"],
+    },
+
+    missing_time_end: Row {
+        text: r#"
+[domain]
+min = [-0.1, -0.1]
+max = [1.1, 1.1]
+
+[resolution]
+dx = 0.05
+
+[[phases]]
+name = "water"
+rho0 = 1000.0
+c0 = 20.0
+
+[[fluid]]
+shape = "rectangle"
+phase = "water"
+min = [0.0, 0.0]
+max = [1.0, 0.5]
+
+[time]
+cfl = 0.2
+"#,
+        overrides: &[],
+        stage: Stage::Parse,
+        expect: &["time", "missing field", "`end`"],
+    },
+
+    missing_time_table: Row {
+        text: r#"
+[domain]
+min = [-0.1, -0.1]
+max = [1.1, 1.1]
+
+[resolution]
+dx = 0.05
+
+[[phases]]
+name = "water"
+rho0 = 1000.0
+c0 = 20.0
+
+[[fluid]]
+shape = "rectangle"
+phase = "water"
+min = [0.0, 0.0]
+max = [1.0, 0.5]
+"#,
+        overrides: &[],
+        stage: Stage::Parse,
+        expect: &["(top level)", "missing field", "`time`"],
+    },
+
+    string_for_number: Row {
+        text: r#"
+[domain]
+min = [-0.1, -0.1]
+max = [1.1, 1.1]
+
+[resolution]
+dx = 0.05
+
+[[phases]]
+name = "water"
+rho0 = "1000"
+c0 = 20.0
+
+[[fluid]]
+shape = "rectangle"
+phase = "water"
+min = [0.0, 0.0]
+max = [1.0, 0.5]
+
+[time]
+end = 0.1
+"#,
+        overrides: &[],
+        stage: Stage::Parse,
+        expect: &["phases[0].rho0", "invalid type", "string"],
+    },
+
+    // A wrong type inside a [[fluid]] region. Regions are an internally tagged enum
+    // (`shape = ...`), buffered by serde before the variant is known, so the key-path
+    // tracking stops at `fluid[0]` and the message ("invalid type: string \"big\", expected
+    // f64") names no key at all. The user must be told which key is wrong: this row
+    // documents that expectation and FAILS until case_file.rs names the key.
+    string_for_number_in_region: Row {
+        text: r#"
+[domain]
+min = [-0.1, -0.1]
+max = [1.1, 1.1]
+
+[resolution]
+dx = 0.05
+
+[[phases]]
+name = "water"
+rho0 = 1000.0
+c0 = 20.0
+
+[[fluid]]
+shape = "circle"
+phase = "water"
+center = [0.5, 0.5]
+radius = "big"
+
+[time]
+end = 0.1
+"#,
+        overrides: &[],
+        stage: Stage::Parse,
+        expect: &["fluid[0].radius", "invalid type"],
+    },
+
+    wrong_length_coordinates: Row {
+        text: r#"
+[domain]
+min = [-0.1, -0.1, 0.0]
+max = [1.1, 1.1]
+
+[resolution]
+dx = 0.05
+
+[[phases]]
+name = "water"
+rho0 = 1000.0
+c0 = 20.0
+
+[[fluid]]
+shape = "rectangle"
+phase = "water"
+min = [0.0, 0.0]
+max = [1.0, 0.5]
+
+[time]
+end = 0.1
+"#,
+        overrides: &[],
+        stage: Stage::Parse,
+        expect: &["domain.min", "invalid length"],
+    },
+
+    unknown_integrator: Row {
+        text: r#"
+[domain]
+min = [-0.1, -0.1]
+max = [1.1, 1.1]
+
+[resolution]
+dx = 0.05
+
+[[phases]]
+name = "water"
+rho0 = 1000.0
+c0 = 20.0
+
+[[fluid]]
+shape = "rectangle"
+phase = "water"
+min = [0.0, 0.0]
+max = [1.0, 0.5]
+
+[time]
+end = 0.1
+integrator = "runge_kutta"
+"#,
+        overrides: &[],
+        stage: Stage::Parse,
+        expect: &["time.integrator", "unknown variant", "runge_kutta", "predictor_corrector"],
+    },
+
+    unknown_shape: Row {
+        text: r#"
+[domain]
+min = [-0.1, -0.1]
+max = [1.1, 1.1]
+
+[resolution]
+dx = 0.05
+
+[[phases]]
+name = "water"
+rho0 = 1000.0
+c0 = 20.0
+
+[[fluid]]
+shape = "square"
+phase = "water"
+min = [0.0, 0.0]
+max = [1.0, 0.5]
+
+[time]
+end = 0.1
+"#,
+        overrides: &[],
+        stage: Stage::Parse,
+        expect: &["fluid[0]", "unknown variant", "square", "rectangle"],
+    },
+
+    // ---- [resolution]
+    h_factor_out_of_range: Row {
+        text: r#"
+[domain]
+min = [-0.1, -0.1]
+max = [1.1, 1.1]
+
+[resolution]
+dx = 0.05
+h_factor = 10.0
+
+[[phases]]
+name = "water"
+rho0 = 1000.0
+c0 = 20.0
+
+[[fluid]]
+shape = "rectangle"
+phase = "water"
+min = [0.0, 0.0]
+max = [1.0, 0.5]
+
+[time]
+end = 0.1
+"#,
+        overrides: &[],
+        stage: Stage::Validate,
+        expect: &["resolution.h_factor", "between 0.5 and 4"],
+    },
+
+    h_factor_and_smoothing: Row {
+        text: r#"
+[domain]
+min = [-0.1, -0.1]
+max = [1.1, 1.1]
+
+[resolution]
+dx = 0.05
+h_factor = 1.3
+smoothing = "paper"
+
+[[phases]]
+name = "water"
+rho0 = 1000.0
+c0 = 20.0
+
+[[fluid]]
+shape = "rectangle"
+phase = "water"
+min = [0.0, 0.0]
+max = [1.0, 0.5]
+
+[time]
+end = 0.1
+"#,
+        overrides: &[],
+        stage: Stage::Validate,
+        expect: &["resolution.h_factor", "both"],
+    },
+
+    // ---- [[phases]]
+    rho0_negative: Row {
+        text: r#"
+[domain]
+min = [-0.1, -0.1]
+max = [1.1, 1.1]
+
+[resolution]
+dx = 0.05
+
+[[phases]]
+name = "water"
+rho0 = -1000.0
+c0 = 20.0
+
+[[fluid]]
+shape = "rectangle"
+phase = "water"
+min = [0.0, 0.0]
+max = [1.0, 0.5]
+
+[time]
+end = 0.1
+"#,
+        overrides: &[],
+        stage: Stage::Validate,
+        expect: &["phases[0].rho0", "positive", "-1000"],
+    },
+
+    rho0_zero: Row {
+        text: r#"
+[domain]
+min = [-0.1, -0.1]
+max = [1.1, 1.1]
+
+[resolution]
+dx = 0.05
+
+[[phases]]
+name = "water"
+rho0 = 0.0
+c0 = 20.0
+
+[[fluid]]
+shape = "rectangle"
+phase = "water"
+min = [0.0, 0.0]
+max = [1.0, 0.5]
+
+[time]
+end = 0.1
+"#,
+        overrides: &[],
+        stage: Stage::Validate,
+        expect: &["phases[0].rho0", "positive"],
+    },
+
+    c0_and_b_both: Row {
+        text: r#"
+[domain]
+min = [-0.1, -0.1]
+max = [1.1, 1.1]
+
+[resolution]
+dx = 0.05
+
+[[phases]]
+name = "water"
+rho0 = 1000.0
+c0 = 20.0
+b = 57142.9
+
+[[fluid]]
+shape = "rectangle"
+phase = "water"
+min = [0.0, 0.0]
+max = [1.0, 0.5]
+
+[time]
+end = 0.1
+"#,
+        overrides: &[],
+        stage: Stage::Validate,
+        expect: &["phases[0].c0", "both c0 and b"],
+    },
+
+    c0_and_b_neither: Row {
+        text: r#"
+[domain]
+min = [-0.1, -0.1]
+max = [1.1, 1.1]
+
+[resolution]
+dx = 0.05
+
+[[phases]]
+name = "water"
+rho0 = 1000.0
+
+[[fluid]]
+shape = "rectangle"
+phase = "water"
+min = [0.0, 0.0]
+max = [1.0, 0.5]
+
+[time]
+end = 0.1
+"#,
+        overrides: &[],
+        stage: Stage::Validate,
+        expect: &["phases[0].c0", "neither c0 nor b"],
+    },
+
+    duplicate_phase_names: Row {
+        text: r#"
+[domain]
+min = [-0.1, -0.1]
+max = [1.1, 1.1]
+
+[resolution]
+dx = 0.05
+
+[[phases]]
+name = "water"
+rho0 = 1000.0
+c0 = 20.0
+
+[[phases]]
+name = "water"
+rho0 = 900.0
+c0 = 20.0
+
+[[fluid]]
+shape = "rectangle"
+phase = "water"
+min = [0.0, 0.0]
+max = [1.0, 0.5]
+
+[time]
+end = 0.1
+"#,
+        overrides: &[],
+        stage: Stage::Validate,
+        expect: &["phases[1].name", "used twice", "water"],
+    },
+
+    // ---- [[fluid]]
+    unknown_phase_in_region: Row {
+        text: r#"
+[domain]
+min = [-0.1, -0.1]
+max = [1.1, 1.1]
+
+[resolution]
+dx = 0.05
+
+[[phases]]
+name = "water"
+rho0 = 1000.0
+c0 = 20.0
+
+[[fluid]]
+shape = "rectangle"
+phase = "oil"
+min = [0.0, 0.0]
+max = [1.0, 0.5]
+
+[time]
+end = 0.1
+"#,
+        overrides: &[],
+        stage: Stage::Validate,
+        expect: &["fluid[0].phase", "unknown phase", "oil", "water"],
+    },
+
+    region_outside_domain: Row {
+        text: r#"
+[domain]
+min = [-0.1, -0.1]
+max = [1.1, 1.1]
+
+[resolution]
+dx = 0.05
+
+[[phases]]
+name = "water"
+rho0 = 1000.0
+c0 = 20.0
+
+[[fluid]]
+shape = "rectangle"
+phase = "water"
+min = [0.0, 0.0]
+max = [2.0, 0.5]
+
+[time]
+end = 0.1
+"#,
+        overrides: &[],
+        stage: Stage::Validate,
+        expect: &["fluid[0]", "outside the domain"],
+    },
+
+    no_fluid_region: Row {
+        text: r#"
+fluid = []
+
+[domain]
+min = [-0.1, -0.1]
+max = [1.1, 1.1]
+
+[resolution]
+dx = 0.05
+
+[[phases]]
+name = "water"
+rho0 = 1000.0
+c0 = 20.0
+
+[time]
+end = 0.1
+"#,
+        overrides: &[],
+        stage: Stage::Validate,
+        expect: &["fluid", "no fluid region"],
+    },
+
+    fluid_key_missing: Row {
+        text: r#"
+[domain]
+min = [-0.1, -0.1]
+max = [1.1, 1.1]
+
+[resolution]
+dx = 0.05
+
+[[phases]]
+name = "water"
+rho0 = 1000.0
+c0 = 20.0
+
+[time]
+end = 0.1
+"#,
+        overrides: &[],
+        stage: Stage::Parse,
+        expect: &["(top level)", "missing field", "`fluid`"],
+    },
+
+    // dx = 0.5 puts lattice points at 0.25, 0.75, ...: none falls in [0.3, 0.45).
+    region_holds_no_particle: Row {
+        text: r#"
+[domain]
+min = [-0.1, -0.1]
+max = [1.1, 1.1]
+
+[resolution]
+dx = 0.5
+
+[[phases]]
+name = "water"
+rho0 = 1000.0
+c0 = 20.0
+
+[[fluid]]
+shape = "rectangle"
+phase = "water"
+min = [0.3, 0.3]
+max = [0.45, 0.45]
+
+[time]
+end = 0.1
+"#,
+        overrides: &[],
+        stage: Stage::Validate,
+        expect: &["fluid[0]", "holds no particle"],
+    },
+
+    region_hidden_by_later_region: Row {
+        text: r#"
+[domain]
+min = [-0.1, -0.1]
+max = [1.1, 1.1]
+
+[resolution]
+dx = 0.05
+
+[[phases]]
+name = "water"
+rho0 = 1000.0
+c0 = 20.0
+
+[[phases]]
+name = "oil"
+rho0 = 900.0
+c0 = 20.0
+
+[[fluid]]
+shape = "rectangle"
+phase = "oil"
+min = [0.2, 0.2]
+max = [0.4, 0.4]
+
+[[fluid]]
+shape = "rectangle"
+phase = "water"
+min = [0.0, 0.0]
+max = [1.0, 0.5]
+
+[time]
+end = 0.1
+"#,
+        overrides: &[],
+        stage: Stage::Validate,
+        expect: &["fluid[0]", "holds no particle"],
+    },
+
+    // ---- [[walls]]
+    wall_with_one_point: Row {
+        text: r#"
+[domain]
+min = [-0.1, -0.1]
+max = [1.1, 1.1]
+
+[resolution]
+dx = 0.05
+
+[[phases]]
+name = "water"
+rho0 = 1000.0
+c0 = 20.0
+
+[[fluid]]
+shape = "rectangle"
+phase = "water"
+min = [0.0, 0.0]
+max = [1.0, 0.5]
+
+[[walls]]
+points = [[0.0, 0.0]]
+
+[time]
+end = 0.1
+"#,
+        overrides: &[],
+        stage: Stage::Validate,
+        expect: &["walls[0].points", "at least 2"],
+    },
+
+    // ---- [time]
+    cfl_out_of_range: Row {
+        text: r#"
+[domain]
+min = [-0.1, -0.1]
+max = [1.1, 1.1]
+
+[resolution]
+dx = 0.05
+
+[[phases]]
+name = "water"
+rho0 = 1000.0
+c0 = 20.0
+
+[[fluid]]
+shape = "rectangle"
+phase = "water"
+min = [0.0, 0.0]
+max = [1.0, 0.5]
+
+[time]
+end = 0.1
+cfl = 1.5
+"#,
+        overrides: &[],
+        stage: Stage::Validate,
+        expect: &["time.cfl", "(0, 1]", "1.5"],
+    },
+
+    // ---- --set overrides (on the valid case)
+    override_not_key_value: Row {
+        text: VALID,
+        overrides: &["time.end"],
+        stage: Stage::Parse,
+        expect: &["override `time.end`", "KEY=VALUE"],
+    },
+
+    override_index_out_of_range: Row {
+        text: VALID,
+        overrides: &["phases.3.c0=30"],
+        stage: Stage::Parse,
+        expect: &["override `phases.3.c0=30`", "phases", "out of range"],
+    },
+
+    override_list_without_index: Row {
+        text: VALID,
+        overrides: &["phases.c0=30"],
+        stage: Stage::Parse,
+        expect: &["override `phases.c0=30`", "not an index"],
+    },
+
+    // A value that is not TOML is taken as a string, which then has the wrong type.
+    override_string_for_number: Row {
+        text: VALID,
+        overrides: &["time.end=soon"],
+        stage: Stage::Parse,
+        expect: &["time.end", "invalid type", "soon"],
+    },
+
+    override_non_physical_value: Row {
+        text: VALID,
+        overrides: &["phases.0.rho0=-1.0"],
+        stage: Stage::Validate,
+        expect: &["phases[0].rho0", "positive"],
+    },
+}
+
+#[test]
+fn the_table_covers_at_least_14_malformed_cases() {
+    let rows = all_rows();
+    assert!(rows.len() >= 14, "only {} rows", rows.len());
+    // Every row must be a real case file or an override of one: none may be empty.
+    for (name, row) in &rows {
+        assert!(!row.text.trim().is_empty(), "row `{name}` has no text");
+        assert!(!row.expect.is_empty(), "row `{name}` expects nothing");
+    }
+}
+
+// ---- positive controls
+
+fn load_valid(text: &str, overrides: &[&str]) -> LoadedCase {
+    let overrides: Vec<String> = overrides.iter().map(|s| s.to_string()).collect();
+    match parse(text, Path::new(FILE), &overrides) {
+        Ok(c) => c,
+        Err(e) => panic!("the valid case failed to parse:\n{e}"),
+    }
+}
+
+#[test]
+fn valid_minimal_case_loads_and_validates() {
+    let case = load_valid(VALID, &[]);
+    assert_eq!(case.name, "minimal");
+    assert_eq!(case.path, Path::new(FILE));
+    let sim = match case.simulation() {
+        Ok(s) => s,
+        Err(e) => panic!("the valid case failed validation:\n{e}"),
+    };
+    // A 1 m × 0.5 m box at dx = 0.05: 20 × 10 lattice points, all kept (the first ones
+    // sit exactly dx/2 from the walls).
+    let kinds = sim.particles.count_kinds();
+    assert_eq!(kinds[Kind::Fluid as usize], 200);
+    assert!(kinds[Kind::Wall as usize] > 0, "no wall particles");
+    // Defaults: h from the paper's rule, Wendland kernel, predictor-corrector, cfl 0.2.
+    let h_expected = 0.92 * 2f64.sqrt() * 0.05;
+    assert!(
+        (sim.params().h - h_expected).abs() < 1e-12,
+        "h = {}",
+        sim.params().h
+    );
+    assert_eq!(case.spec.time.integrator, Scheme::PredictorCorrector);
+    assert_eq!(case.spec.time.cfl, 0.2);
+}
+
+#[test]
+fn valid_case_without_name_takes_the_file_stem() {
+    let text = VALID.replace("name = \"minimal\"\n", "");
+    let case = load_valid(&text, &[]);
+    assert_eq!(case.name, "bad");
+}
+
+#[test]
+fn valid_overrides_apply_and_validate() {
+    let case = load_valid(
+        VALID,
+        &[
+            "time.end=0.5",
+            "phases.0.c0=30",
+            "time.integrator=verlet",
+            "resolution.dx = 0.025",
+            "physics.gravity=[0.0, -1.0]",
+        ],
+    );
+    assert_eq!(case.spec.time.end, 0.5);
+    assert_eq!(case.spec.phases[0].c0, Some(30.0));
+    assert_eq!(case.spec.time.integrator, Scheme::Verlet);
+    assert_eq!(case.spec.resolution.dx, 0.025);
+    assert_eq!(case.spec.physics.gravity, [0.0, -1.0]);
+    if let Err(e) = case.simulation() {
+        panic!("the overridden valid case failed validation:\n{e}");
+    }
+}
+
+#[test]
+fn field_errors_name_the_key_programmatically() {
+    let overrides = vec!["phases.0.rho0=0".to_string()];
+    let err = parse(VALID, Path::new(FILE), &overrides)
+        .expect("parses")
+        .simulation()
+        .expect_err("rho0 = 0 must be rejected");
+    assert!(matches!(err, CaseFileError::Field { .. }), "{err:?}");
+    assert_eq!(err.field(), Some("phases[0].rho0"));
+}

@@ -1,0 +1,238 @@
+//! The command line end to end: exit codes, determinism across thread counts, unstable runs
+//! keeping their outputs, resume from a checkpoint, and every shipped case passing `check`.
+
+mod common;
+use common::{case_path, oilsph, scratch};
+use std::path::Path;
+
+fn snapshots(dir: &Path) -> Vec<(String, Vec<u8>)> {
+    let mut v: Vec<(String, Vec<u8>)> = std::fs::read_dir(dir)
+        .unwrap()
+        .filter_map(|e| e.ok())
+        .map(|e| e.path())
+        .filter(|p| p.extension().is_some_and(|x| x == "vtu"))
+        .map(|p| {
+            (
+                p.file_name().unwrap().to_string_lossy().into_owned(),
+                std::fs::read(&p).unwrap(),
+            )
+        })
+        .collect();
+    v.sort();
+    v
+}
+
+fn run(args: &[&str]) -> std::process::Output {
+    oilsph().args(args).output().expect("oilsph runs")
+}
+
+const SMALL: [&str; 6] = [
+    "--dx",
+    "0.05",
+    "--end-time",
+    "0.05",
+    "--set",
+    "output.interval=0.01",
+];
+
+#[test]
+fn snapshots_are_byte_identical_for_one_and_two_threads() {
+    let case = case_path("dam_break_2d");
+    let case = case.to_str().unwrap();
+    let a = scratch("det_1");
+    let b = scratch("det_2");
+    for (threads, dir) in [("1", &a), ("2", &b)] {
+        let mut args = vec![
+            "--threads",
+            threads,
+            "run",
+            case,
+            "--quiet",
+            "--out",
+            dir.to_str().unwrap(),
+        ];
+        args.extend(SMALL);
+        let out = run(&args);
+        assert!(
+            out.status.success(),
+            "{}",
+            String::from_utf8_lossy(&out.stderr)
+        );
+    }
+    let (sa, sb) = (snapshots(&a), snapshots(&b));
+    assert!(sa.len() >= 5, "only {} snapshots", sa.len());
+    assert_eq!(sa.len(), sb.len());
+    for ((na, da), (nb, db)) in sa.iter().zip(&sb) {
+        assert_eq!(na, nb);
+        assert!(da == db, "{na} differs between 1 and 2 threads");
+    }
+    let csv_a = std::fs::read(a.join("diagnostics.csv")).unwrap();
+    let csv_b = std::fs::read(b.join("diagnostics.csv")).unwrap();
+    assert_eq!(csv_a, csv_b);
+}
+
+#[test]
+fn bad_case_exits_2_naming_file_key_and_fix() {
+    let dir = scratch("bad_case");
+    let f = dir.join("broken.toml");
+    let text = std::fs::read_to_string(case_path("hydrostatic_tank"))
+        .unwrap()
+        .replace("rho0 = 1000.0", "rho0 = -5.0");
+    std::fs::write(&f, text).unwrap();
+    for cmd in ["run", "check", "bench"] {
+        let out = run(&[cmd, f.to_str().unwrap()]);
+        assert_eq!(out.status.code(), Some(2), "{cmd}");
+        let err = String::from_utf8_lossy(&out.stderr);
+        assert!(err.contains("broken.toml"), "{err}");
+        assert!(err.contains("phases[0].rho0"), "{err}");
+        assert!(err.contains("fix"), "{err}");
+        assert!(!err.contains("panicked"), "{err}");
+    }
+    let out = run(&["run", "does/not/exist.toml"]);
+    assert_eq!(out.status.code(), Some(2));
+}
+
+#[test]
+fn unstable_run_exits_1_and_keeps_outputs() {
+    let dir = scratch("unstable");
+    // A fixed Δt fifty times the stable one blows the dam break up within a few steps.
+    let out = run(&[
+        "run",
+        case_path("dam_break_2d").to_str().unwrap(),
+        "--quiet",
+        "--dx",
+        "0.05",
+        "--set",
+        "time.dt_fixed=0.01",
+        "--out",
+        dir.to_str().unwrap(),
+    ]);
+    assert_eq!(out.status.code(), Some(1));
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert!(err.contains("unstable"), "{err}");
+    assert!(err.contains("t = "), "{err}");
+    for f in [
+        "snapshots.pvd",
+        "snap_00000.vtu",
+        "diagnostics.csv",
+        "unstable_last.vtu",
+        "run.json",
+    ] {
+        assert!(dir.join(f).exists(), "{f} missing");
+    }
+    let run_json = std::fs::read_to_string(dir.join("run.json")).unwrap();
+    assert!(run_json.contains("\"unstable\""));
+}
+
+#[test]
+fn resumed_run_matches_an_uninterrupted_one() {
+    let case = case_path("dam_break_2d");
+    let case = case.to_str().unwrap();
+    let full = scratch("resume_full");
+    let part = scratch("resume_part");
+    let common = ["--quiet", "--dx", "0.05", "--set", "output.interval=0.01"];
+    let mut args = vec![
+        "run",
+        case,
+        "--end-time",
+        "0.04",
+        "--out",
+        full.to_str().unwrap(),
+    ];
+    args.extend(common);
+    assert!(run(&args).status.success());
+    let mut args = vec![
+        "run",
+        case,
+        "--end-time",
+        "0.02",
+        "--out",
+        part.to_str().unwrap(),
+    ];
+    args.extend(common);
+    assert!(run(&args).status.success());
+    let mut args = vec![
+        "run",
+        case,
+        "--end-time",
+        "0.04",
+        "--resume",
+        "--out",
+        part.to_str().unwrap(),
+    ];
+    args.extend(common);
+    let out = run(&args);
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let (a, b) = (snapshots(&full), snapshots(&part));
+    assert_eq!(a.len(), b.len());
+    let (la, lb) = (a.last().unwrap(), b.last().unwrap());
+    assert!(la.1 == lb.1, "final snapshot differs after resume");
+    // A checkpoint of another case is refused.
+    let mut args = vec![
+        "run",
+        case,
+        "--resume",
+        "--dx",
+        "0.04",
+        "--out",
+        part.to_str().unwrap(),
+    ];
+    args.push("--quiet");
+    let out = run(&args);
+    assert_eq!(out.status.code(), Some(2));
+    assert!(String::from_utf8_lossy(&out.stderr).contains("different case"));
+}
+
+#[test]
+fn every_shipped_case_passes_check() {
+    let dir = common::root().join("cases");
+    let mut n = 0;
+    for e in std::fs::read_dir(dir).unwrap() {
+        let p = e.unwrap().path();
+        if p.extension().is_some_and(|x| x == "toml") {
+            // Coarse, so that the probe steps of `check` are quick.
+            let out = run(&["check", p.to_str().unwrap(), "--dx", "0.05"]);
+            let text = String::from_utf8_lossy(&out.stdout);
+            assert!(
+                out.status.success(),
+                "{}: {}",
+                p.display(),
+                String::from_utf8_lossy(&out.stderr)
+            );
+            assert!(
+                text.contains("valid") && text.contains("estimated dt"),
+                "{text}"
+            );
+            assert!(!text.contains("went unstable"), "{text}");
+            n += 1;
+        }
+    }
+    assert!(n >= 2);
+}
+
+#[test]
+fn bench_prints_particle_steps_per_second() {
+    let out = run(&[
+        "bench",
+        case_path("dam_break_2d").to_str().unwrap(),
+        "--dx",
+        "0.05",
+        "--steps",
+        "20",
+    ]);
+    assert!(out.status.success());
+    let text = String::from_utf8_lossy(&out.stdout);
+    for key in [
+        "particles: ",
+        "steps: 20",
+        "wall seconds",
+        "particle-steps per second",
+        "bytes per particle",
+    ] {
+        assert!(text.contains(key), "{key} missing in {text}");
+    }
+}
