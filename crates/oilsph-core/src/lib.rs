@@ -9,6 +9,8 @@
 //! in `shared/reference/paper.md`, with the references cited in each module.
 
 #![warn(missing_docs)]
+// Struct-of-arrays code indexes several arrays by the same particle index.
+#![allow(clippy::needless_range_loop)]
 
 pub mod case;
 pub mod diagnostics;

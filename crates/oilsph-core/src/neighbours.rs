@@ -125,9 +125,9 @@ impl CellGrid {
     pub fn neighbour_ranges(&self, i: usize) -> [Range<usize>; ROWS] {
         let mut c = self.cell_of[i] as usize;
         let mut coords = [0usize; DIM];
-        for d in 0..DIM {
-            coords[d] = c % self.dims[d];
-            c /= self.dims[d];
+        for (coord, &n) in coords.iter_mut().zip(&self.dims) {
+            *coord = c % n;
+            c /= n;
         }
         let x0 = coords[0].saturating_sub(1);
         let x1 = (coords[0] + 1).min(self.dims[0] - 1);

@@ -286,7 +286,7 @@ impl Simulation {
     pub fn step(&mut self) -> Result<StepReport, Instability> {
         let steps = self.integrator.steps;
         let every = self.system.params.shepard_every as u64;
-        if every > 0 && steps > 0 && steps % every == 0 {
+        if every > 0 && steps > 0 && steps.is_multiple_of(every) {
             self.system
                 .shepard_filter(&mut self.particles, &mut self.shepard_buf);
         }
@@ -300,7 +300,8 @@ impl Simulation {
         self.last = Some(report);
         let dt_first = *self.dt_first.get_or_insert(report.dt);
         let floor = dt_first * self.dt_collapse_ratio;
-        if !(report.dt >= floor) {
+        // Written so that a NaN Δt also counts as a collapse.
+        if report.dt.is_nan() || report.dt < floor {
             return Err(Instability::DtCollapse {
                 dt: report.dt,
                 floor,

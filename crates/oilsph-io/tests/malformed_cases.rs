@@ -221,10 +221,10 @@ radius = 0.3
 end = 0.1
 "#,
         overrides: &[],
-        stage: Stage::Parse,
-        // The key is only in the message: the path stops at the region (`fluid[0]`), unlike
-        // `physics.artifical_viscosity` for a table.
-        expect: &["fluid[0]", "unknown field `radius`", "expected one of `phase`, `min`, `max`"],
+        // `radius` is a region key, but not one a rectangle uses: refused by validation with
+        // the full key path.
+        stage: Stage::Validate,
+        expect: &["fluid[0].radius", "not used by shape \"rectangle\""],
     },
 
     missing_resolution_dx: Row {
@@ -481,7 +481,7 @@ end = 0.1
 "#,
         overrides: &[],
         stage: Stage::Validate,
-        expect: &["resolution.h_factor", "between 0.5 and 4"],
+        expect: &["resolution.h_factor", "between 1 and 4"],
     },
 
     h_factor_and_smoothing: Row {

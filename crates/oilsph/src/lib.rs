@@ -7,7 +7,7 @@
 mod bench;
 mod check;
 mod cli;
-mod run_case;
+pub mod run_case;
 
 use clap::Parser;
 pub use cli::{CaseArgs, Cli, Command};

@@ -174,7 +174,7 @@ pub fn execute(
             next_snap = next_after(t, snap_iv);
         }
         let done = sim.steps() - start_steps;
-        if done % 20 == 0 {
+        if done.is_multiple_of(20) {
             let secs = start.elapsed().as_secs_f64().max(1e-9);
             bar.set_position(((t / end).min(1.0) * 1e6) as u64);
             bar.set_message(format!(

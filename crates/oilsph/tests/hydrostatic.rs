@@ -33,7 +33,7 @@ fn hydrostatic_tank_settles_to_rho_g_h() {
         ke_max = ke_max.max(d.kinetic_energy);
         if sim.time() > 1.5 {
             ke_late = ke_late.max(d.kinetic_energy);
-            if sim.steps() % 20 == 0 {
+            if sim.steps().is_multiple_of(20) {
                 for (k, y) in bands.iter().enumerate() {
                     p_sum[k] += band_pressure(&sim, *y, dx);
                 }

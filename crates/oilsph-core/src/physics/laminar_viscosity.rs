@@ -16,6 +16,7 @@ use crate::math::Real;
 
 /// Morris: the scalar multiplying v_ij, given r_ij · ∇_i W_ij = r² F (1/s).
 #[inline(always)]
+#[allow(clippy::too_many_arguments)]
 pub fn morris_scalar(
     m_j: Real,
     mu_i: Real,
