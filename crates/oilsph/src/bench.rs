@@ -1,24 +1,13 @@
 //! `oilsph bench`: particle-steps per second and peak memory per particle.
 
 use crate::cli::BenchArgs;
-use crate::{peak_memory_bytes, EXIT_FAILED, EXIT_INPUT, EXIT_OK};
-use oilsph_io::case_file;
+use crate::{peak_memory_bytes, EXIT_FAILED, EXIT_OK};
 use std::time::Instant;
 
 pub(crate) fn run(args: &BenchArgs) -> i32 {
-    let case = match case_file::load(&args.case.case, &args.case.overrides()) {
-        Ok(c) => c,
-        Err(e) => {
-            eprintln!("error: {e}");
-            return EXIT_INPUT;
-        }
-    };
-    let mut sim = match case.simulation() {
-        Ok(s) => s,
-        Err(e) => {
-            eprintln!("error: {e}");
-            return EXIT_INPUT;
-        }
+    let (case, mut sim) = match crate::load_simulation(&args.case) {
+        Ok(x) => x,
+        Err(code) => return code,
     };
     let n = sim.particles.len();
     let end = case.spec.time.end;

@@ -1,25 +1,14 @@
 //! `oilsph check`: validate a case and print what a run would do.
 
 use crate::cli::CaseArgs;
-use crate::{EXIT_INPUT, EXIT_OK};
+use crate::EXIT_OK;
 use oilsph_core::particles::Kind;
-use oilsph_io::case_file;
 use std::time::Instant;
 
 pub(crate) fn run(args: &CaseArgs) -> i32 {
-    let case = match case_file::load(&args.case, &args.overrides()) {
-        Ok(c) => c,
-        Err(e) => {
-            eprintln!("error: {e}");
-            return EXIT_INPUT;
-        }
-    };
-    let mut sim = match case.simulation() {
-        Ok(s) => s,
-        Err(e) => {
-            eprintln!("error: {e}");
-            return EXIT_INPUT;
-        }
+    let (case, mut sim) = match crate::load_simulation(args) {
+        Ok(x) => x,
+        Err(code) => return code,
     };
     for w in &sim.warnings {
         println!("warning: {w}");

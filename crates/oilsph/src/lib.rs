@@ -56,6 +56,22 @@ where
     }
 }
 
+/// Loads and validates the case of `args`; on failure prints the error and returns the exit
+/// code.
+pub fn load_simulation(
+    args: &CaseArgs,
+) -> Result<(oilsph_io::case_file::LoadedCase, oilsph_core::Simulation), i32> {
+    let case = oilsph_io::case_file::load(&args.case, &args.overrides()).map_err(|e| {
+        eprintln!("error: {e}");
+        EXIT_INPUT
+    })?;
+    let sim = case.simulation().map_err(|e| {
+        eprintln!("error: {e}");
+        EXIT_INPUT
+    })?;
+    Ok((case, sim))
+}
+
 /// Peak resident memory of this process in bytes (Linux: VmHWM), if known.
 pub fn peak_memory_bytes() -> Option<u64> {
     let status = std::fs::read_to_string("/proc/self/status").ok()?;

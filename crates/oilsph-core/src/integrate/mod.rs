@@ -135,7 +135,8 @@ impl Integrator {
             }
             Scheme::Symplectic => symplectic::step(sys, p, &mut self.rates, t, policy),
             Scheme::Verlet => {
-                let euler = self.steps == 0 || self.steps.is_multiple_of(self.verlet_euler_every as u64);
+                let euler =
+                    self.steps == 0 || self.steps.is_multiple_of(self.verlet_euler_every as u64);
                 verlet::step(sys, p, &mut self.rates, t, policy, euler)
             }
         };
