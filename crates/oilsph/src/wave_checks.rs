@@ -1,5 +1,5 @@
 //! Validation metrics of the wave-flume cases, as pure functions of a case and its
-//! `gauges.csv` table (no files read, nothing printed): a list of [`Check`]s and the curves
+//! `gauges.csv` table (no files read, nothing printed): a list of [`Metric`]s and the curves
 //! to plot. One function per case, all of the type [`CheckFn`]; [`REGISTRY`] maps the
 //! shipped case names to them.
 //!
@@ -18,6 +18,7 @@
 //! surf zone; solitary wave, speed within 3 % of √(g(d + H)), height kept within 10 % over
 //! ten depths.
 
+use crate::validate::Metric;
 use oilsph_core::case::{CaseSpec, WaveKind};
 use oilsph_core::flume::{bed_elevation, GaugeTable};
 use oilsph_core::waves::analysis::{
@@ -26,58 +27,30 @@ use oilsph_core::waves::analysis::{
 };
 use oilsph_core::waves::{CnoidalWave, LinearWave, SolitaryPaddle};
 
-/// One validation metric.
-#[derive(Clone, Debug, PartialEq)]
-pub struct Check {
-    /// Short name, e.g. `height at x=5.232`.
-    pub name: String,
-    /// What is compared and how (the rule for `pass`).
-    pub description: String,
-    /// Measured value (NaN when it could not be measured).
-    pub value: f64,
-    /// Reference value (for one-sided checks, the bound).
-    pub reference: f64,
-    /// Allowed |value − reference|, in `unit` (0 for one-sided checks).
-    pub tolerance: f64,
-    /// Unit of value, reference and tolerance.
-    pub unit: String,
-    /// Whether the check passes.
-    pub pass: bool,
+/// The metric name for a check called `name` in words: spaces become underscores.
+fn metric_name(name: &str) -> String {
+    name.replace(' ', "_")
 }
 
-impl Check {
-    /// |value − reference| ≤ rel · |reference|.
-    fn relative(
-        name: String,
-        what: &str,
-        value: f64,
-        reference: f64,
-        rel: f64,
-        unit: &str,
-    ) -> Self {
-        let tolerance = rel * reference.abs();
-        Check {
-            name,
-            description: format!("{what}: within {:.0} % of the reference", rel * 100.0),
-            value,
-            reference,
-            tolerance,
-            unit: unit.into(),
-            pass: (value - reference).abs() <= tolerance,
-        }
-    }
+/// |value − reference| ≤ rel · |reference|.
+fn relative(name: String, what: &str, value: f64, reference: f64, rel: f64, unit: &str) -> Metric {
+    Metric::within_rel(
+        &metric_name(&name),
+        &format!("{what}: within {:.0} % of the reference", rel * 100.0),
+        value,
+        reference,
+        rel,
+        unit,
+    )
+}
 
-    /// value < bound (or > bound when `above`).
-    fn one_sided(name: &str, what: &str, value: f64, bound: f64, above: bool) -> Self {
-        Check {
-            name: name.into(),
-            description: format!("{what}: must be {} {bound}", if above { ">" } else { "<" }),
-            value,
-            reference: bound,
-            tolerance: 0.0,
-            unit: "-".into(),
-            pass: if above { value > bound } else { value < bound },
-        }
+/// value ≤ bound (or ≥ bound when `above`).
+fn one_sided(name: &str, what: &str, value: f64, bound: f64, above: bool) -> Metric {
+    let description = format!("{what}: must be {} {bound}", if above { ">=" } else { "<=" });
+    if above {
+        Metric::at_least(&metric_name(name), &description, value, bound, "-")
+    } else {
+        Metric::at_most(&metric_name(name), &description, value, bound, "-")
     }
 }
 
@@ -90,7 +63,7 @@ pub type Plot = (String, String, String, Vec<Curve>);
 #[derive(Clone, Debug, Default, PartialEq)]
 pub struct WaveReport {
     /// The checks.
-    pub checks: Vec<Check>,
+    pub checks: Vec<Metric>,
     /// The plots.
     pub plots: Vec<Plot>,
 }
@@ -180,15 +153,13 @@ fn flume_of(case: &CaseSpec) -> Result<Flume, String> {
 
 fn failed(name: &str, why: String) -> WaveReport {
     WaveReport {
-        checks: vec![Check {
-            name: name.into(),
-            description: why,
-            value: f64::NAN,
-            reference: f64::NAN,
-            tolerance: 0.0,
-            unit: "-".into(),
-            pass: false,
-        }],
+        checks: vec![Metric::at_most(
+            &metric_name(name),
+            &why,
+            f64::NAN,
+            f64::NAN,
+            "-",
+        )],
         plots: Vec::new(),
     }
 }
@@ -256,7 +227,7 @@ pub fn regular_waves(case: &CaseSpec, table: &GaugeTable) -> WaveReport {
     for &k in &idx {
         let x = table.x[k];
         let s = stats(table, k, t_from(x), end).unwrap_or_else(nan_stats);
-        report.checks.push(Check::relative(
+        report.checks.push(relative(
             format!("height at x={x:.3} ({:.2} L)", (x - f.x_paddle) / l),
             &format!(
                 "mean zero-up-crossing height of {} waves from t = {:.2} s",
@@ -271,7 +242,7 @@ pub fn regular_waves(case: &CaseSpec, table: &GaugeTable) -> WaveReport {
         periods.push(s.period);
     }
     let period = periods.iter().sum::<f64>() / periods.len() as f64;
-    report.checks.push(Check::relative(
+    report.checks.push(relative(
         "period".into(),
         "mean zero-up-crossing period at the gauges 2-4 L from the paddle",
         period,
@@ -283,7 +254,7 @@ pub fn regular_waves(case: &CaseSpec, table: &GaugeTable) -> WaveReport {
     let recs: Vec<&[f64]> = idx.iter().map(|&k| table.eta[k].as_slice()).collect();
     let t0 = t_from(x[x.len() - 1]);
     let c = celerity(&x, &table.t, &recs, t, t0, end).unwrap_or(f64::NAN);
-    report.checks.push(Check::relative(
+    report.checks.push(relative(
         "wavelength".into(),
         &format!(
             "L = c T, c from the phase lags between successive gauges 2-4 L from the paddle (t from {t0:.2} s)"
@@ -392,7 +363,7 @@ pub fn cnoidal_waves(case: &CaseSpec, table: &GaugeTable) -> WaveReport {
         let t0 = t_from(x);
         let s = stats(table, k, t0, end).unwrap_or_else(nan_stats);
         let what = format!("{} waves from t = {t0:.2} s", s.waves);
-        report.checks.push(Check::relative(
+        report.checks.push(relative(
             format!("height at {at}"),
             &format!("mean zero-up-crossing height, {what}"),
             s.height,
@@ -400,7 +371,7 @@ pub fn cnoidal_waves(case: &CaseSpec, table: &GaugeTable) -> WaveReport {
             0.10,
             "m",
         ));
-        report.checks.push(Check::relative(
+        report.checks.push(relative(
             format!("crest at {at}"),
             &format!("mean crest elevation above still water, {what}"),
             s.crest,
@@ -408,7 +379,7 @@ pub fn cnoidal_waves(case: &CaseSpec, table: &GaugeTable) -> WaveReport {
             0.15,
             "m",
         ));
-        report.checks.push(Check::relative(
+        report.checks.push(relative(
             format!("trough at {at}"),
             &format!("mean trough elevation, {what}"),
             s.trough,
@@ -428,17 +399,15 @@ pub fn cnoidal_waves(case: &CaseSpec, table: &GaugeTable) -> WaveReport {
             ),
             _ => (f64::NAN, Vec::new()),
         };
-        report.checks.push(Check {
-            name: format!("profile at {at}"),
-            description: format!(
-                "RMS difference over a period between the phase-averaged record ({n_per} periods) and first-order cnoidal theory, after aligning the phase: within 10 % of H"
+        report.checks.push(Metric::at_most(
+            &metric_name(&format!("profile at {at}")),
+            &format!(
+                "RMS difference over a period between the phase-averaged record ({n_per} periods) and first-order cnoidal theory, after aligning the phase: at most 10 % of H"
             ),
-            value: rms,
-            reference: 0.0,
-            tolerance: 0.1 * h,
-            unit: "m".into(),
-            pass: rms <= 0.1 * h,
-        });
+            rms,
+            0.1 * h,
+            "m",
+        ));
         profiles.push((format!("SPH at x = {x:.3} m"), shifted));
     }
     report.plots.push((
@@ -515,7 +484,7 @@ pub fn ting_kirby(case: &CaseSpec, table: &GaugeTable) -> WaveReport {
         .or(wet.first())
         .map(|(x, s)| (*x, s.height));
     if let Some((x0, h0)) = first {
-        report.checks.push(Check::one_sided(
+        report.checks.push(one_sided(
             "shoaling",
             &format!(
                 "largest height on the slope, at the break point ({hb:.4} m), over the height at x = {x0:.3} m before the slope ({h0:.4} m, h = {:.3} m)",
@@ -526,7 +495,7 @@ pub fn ting_kirby(case: &CaseSpec, table: &GaugeTable) -> WaveReport {
             true,
         ));
     }
-    report.checks.push(Check::relative(
+    report.checks.push(relative(
         "break point x_b".into(),
         &format!("x of the largest wave height ({hb:.4} m) over the gauges on the slope (x >= 0), refined by a parabola; Ting & Kirby (1994) x_b = {X_B} m"),
         xb,
@@ -534,7 +503,7 @@ pub fn ting_kirby(case: &CaseSpec, table: &GaugeTable) -> WaveReport {
         0.10,
         "m",
     ));
-    report.checks.push(Check::relative(
+    report.checks.push(relative(
         "depth at breaking h_b".into(),
         &format!("still-water depth from the bed at x_b; Ting & Kirby (1994) h_b = {H_B} m"),
         depth(xb),
@@ -550,7 +519,7 @@ pub fn ting_kirby(case: &CaseSpec, table: &GaugeTable) -> WaveReport {
         .collect();
     let (sx, sh): (Vec<f64>, Vec<f64>) = surf.iter().copied().unzip();
     let slope = linear_fit(&sx, &sh).map(|(a, _)| a).unwrap_or(f64::NAN);
-    report.checks.push(Check::one_sided(
+    report.checks.push(one_sided(
         "surf-zone decay",
         &format!(
             "slope dH/dx (1/1) of a line fitted to the heights at the {} gauges from x_b + 1 m to {:.2} m",
@@ -562,7 +531,7 @@ pub fn ting_kirby(case: &CaseSpec, table: &GaugeTable) -> WaveReport {
         false,
     ));
     if let Some(&(xl, hl)) = surf.last() {
-        report.checks.push(Check::one_sided(
+        report.checks.push(one_sided(
             "surf-zone height ratio",
             &format!(
                 "height at x = {xl:.3} m (h = {:.3} m) over the height at breaking",
@@ -666,7 +635,7 @@ pub fn solitary_wave(case: &CaseSpec, table: &GaugeTable) -> WaveReport {
     let ts: Vec<f64> = arrivals.iter().map(|a| a.0).collect();
     let speed = linear_fit(&ts, &xs).map(|(a, _)| a).unwrap_or(f64::NAN);
     let mut report = WaveReport::default();
-    report.checks.push(Check::relative(
+    report.checks.push(relative(
         "crest speed".into(),
         &format!(
             "least-squares speed of the crest arrivals (centroid of the pulse above half its height) at the {} gauges from x = {x1:.3} to {:.3} m, against sqrt(g (d + H))",
@@ -680,7 +649,7 @@ pub fn solitary_wave(case: &CaseSpec, table: &GaugeTable) -> WaveReport {
     ));
     let h1 = arrivals[0].1;
     let hl = arrivals[arrivals.len() - 1].1;
-    report.checks.push(Check::relative(
+    report.checks.push(relative(
         "height kept over 10 d".into(),
         &format!(
             "crest height at x = {:.3} m ({:.1} d past the first gauge) against that at x = {x1:.3} m ({h1:.4} m)",
@@ -697,7 +666,7 @@ pub fn solitary_wave(case: &CaseSpec, table: &GaugeTable) -> WaveReport {
         .map(|a| a.1)
         .max_by(|a, b| (a - h1).abs().total_cmp(&(b - h1).abs()))
         .unwrap_or(f64::NAN);
-    report.checks.push(Check::relative(
+    report.checks.push(relative(
         "height, largest change".into(),
         &format!(
             "crest height farthest from the first gauge's over x = {x1:.3} to {:.3} m",
@@ -708,7 +677,7 @@ pub fn solitary_wave(case: &CaseSpec, table: &GaugeTable) -> WaveReport {
         0.10,
         "m",
     ));
-    report.checks.push(Check::relative(
+    report.checks.push(relative(
         "generated height".into(),
         &format!("crest height at the first gauge x = {x1:.3} m against the target H"),
         h1,
@@ -874,7 +843,7 @@ mod tests {
         let xb = r
             .checks
             .iter()
-            .find(|c| c.name == "break point x_b")
+            .find(|c| c.name == "break_point_x_b")
             .unwrap();
         assert!((xb.value - 6.4).abs() < 0.2, "{xb:?}");
         // Breaking a metre and a half late fails the break point and the depth.
@@ -883,9 +852,9 @@ mod tests {
         };
         let r = ting_kirby(&spec, &synthetic(&spec, 20.0, &late));
         let f = failures(&r);
-        assert!(f.iter().any(|m| m.starts_with("break point")), "{f:?}");
+        assert!(f.iter().any(|m| m.starts_with("break_point")), "{f:?}");
         assert!(
-            f.iter().any(|m| m.starts_with("depth at breaking")),
+            f.iter().any(|m| m.starts_with("depth_at_breaking")),
             "{f:?}"
         );
     }
@@ -905,11 +874,11 @@ mod tests {
         let r = solitary_wave(&spec, &synthetic(&spec, 5.5, &wave(c, 0.0)));
         assert!(failures(&r).is_empty(), "{:?}", failures(&r));
         let slow = solitary_wave(&spec, &synthetic(&spec, 5.5, &wave(0.9 * c, 0.0)));
-        assert!(failures(&slow).iter().any(|m| m.starts_with("crest speed")));
+        assert!(failures(&slow).iter().any(|m| m.starts_with("crest_speed")));
         let decaying = solitary_wave(&spec, &synthetic(&spec, 5.5, &wave(c, 0.04)));
         assert!(failures(&decaying)
             .iter()
-            .any(|m| m.starts_with("height kept")));
+            .any(|m| m.starts_with("height_kept")));
     }
 
     #[test]

@@ -5,7 +5,7 @@
 //! point and depth). `--quick` halves the resolution (dx × 2).
 
 use super::{input_error, run_shipped, Context, Entry, Metric, Outcome, PlotSpec, Series};
-use crate::wave_checks::{self, Check, WaveReport};
+use crate::wave_checks::{self, WaveReport};
 use anyhow::Context as _;
 
 /// Regular waves on a flat bed.
@@ -37,32 +37,9 @@ pub const TING_KIRBY: Entry = Entry {
     run: |ctx| run(ctx, "ting_kirby_spilling"),
 };
 
-/// Converts one wave check into a metric with the same rule.
-pub fn metric(c: &Check) -> Metric {
-    let name = c.name.replace(' ', "_");
-    if c.tolerance > 0.0 {
-        Metric::within(
-            &name,
-            &c.description,
-            c.value,
-            c.reference,
-            c.tolerance,
-            &c.unit,
-        )
-    } else if c.description.contains("must be >") {
-        let mut m = Metric::at_least(&name, &c.description, c.value, c.reference, &c.unit);
-        m.pass = c.pass;
-        m
-    } else {
-        let mut m = Metric::at_most(&name, &c.description, c.value, c.reference, &c.unit);
-        m.pass = c.pass;
-        m
-    }
-}
-
 /// Converts a wave report into metrics and plots.
 pub fn outcome(report: &WaveReport) -> (Vec<Metric>, Vec<(String, PlotSpec)>) {
-    let metrics = report.checks.iter().map(metric).collect();
+    let metrics = report.checks.clone();
     let plots = report
         .plots
         .iter()
@@ -116,35 +93,4 @@ fn run(ctx: &Context, stem: &str) -> anyhow::Result<Outcome> {
         )],
         runs: vec![run.info],
     })
-}
-
-#[cfg(test)]
-mod tests {
-    use super::*;
-
-    fn check(tol: f64, desc: &str, value: f64, reference: f64, pass: bool) -> Check {
-        Check {
-            name: "a b".into(),
-            description: desc.into(),
-            value,
-            reference,
-            tolerance: tol,
-            unit: "m".into(),
-            pass,
-        }
-    }
-
-    #[test]
-    fn checks_become_metrics_with_the_same_verdict() {
-        let m = metric(&check(0.1, "x: within 10 %", 1.05, 1.0, true));
-        assert!(m.pass && m.check() == "within" && m.name == "a_b");
-        let m = metric(&check(0.1, "x: within 10 %", 1.2, 1.0, false));
-        assert!(!m.pass);
-        let m = metric(&check(0.0, "ratio: must be > 1", 1.3, 1.0, true));
-        assert!(m.pass && m.check() == "at_least");
-        let m = metric(&check(0.0, "slope: must be < 0", 0.2, 0.0, false));
-        assert!(!m.pass && m.check() == "at_most");
-        let m = metric(&check(0.0, "could not measure", f64::NAN, f64::NAN, false));
-        assert!(!m.pass);
-    }
 }
