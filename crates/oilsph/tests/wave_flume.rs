@@ -13,7 +13,8 @@ use std::path::Path;
 
 /// A small flume: still water 0.2 m deep, a piston at x = 0, a damping zone one wavelength
 /// long in front of the end wall at x = 2.8 m, and three gauges from half to three quarters
-/// of a wavelength (3 to 4.5 depths) from the paddle.
+/// of a wavelength (3 to 4.5 depths) from the paddle. The numerics of the shipped wave
+/// cases: h = 2 dx and four layers of wall particles (support 4 dx).
 const FLUME: &str = r#"
 name = "test_flume"
 
@@ -23,6 +24,7 @@ max = [3.1, 0.6]
 
 [resolution]
 dx = 0.0125
+h_factor = 2.0
 
 [[phases]]
 name = "water"
@@ -37,11 +39,11 @@ max = [2.8, 0.2]
 
 [[walls]]
 points = [[0.0, 0.0], [0.0, 0.4]]
-layers = 3
+layers = 4
 
 [[walls]]
 points = [[-0.3, 0.0], [2.8, 0.0], [2.8, 0.4]]
-layers = 3
+layers = 4
 
 [wavemaker]
 wall = 0
