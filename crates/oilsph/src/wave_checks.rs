@@ -46,7 +46,10 @@ fn relative(name: String, what: &str, value: f64, reference: f64, rel: f64, unit
 
 /// value ≤ bound (or ≥ bound when `above`).
 fn one_sided(name: &str, what: &str, value: f64, bound: f64, above: bool) -> Metric {
-    let description = format!("{what}: must be {} {bound}", if above { ">=" } else { "<=" });
+    let description = format!(
+        "{what}: must be {} {bound}",
+        if above { ">=" } else { "<=" }
+    );
     if above {
         Metric::at_least(&metric_name(name), &description, value, bound, "-")
     } else {
