@@ -277,19 +277,15 @@ pub fn regular_waves(case: &CaseSpec, table: &GaugeTable) -> WaveReport {
             ));
         }
     }
-    report.plots.push((
-        "Regular waves: surface elevation".into(),
-        "t (s)".into(),
-        "eta (m)".into(),
+    push_flat_flume_plots(
+        &mut report,
+        "Regular waves",
         curves,
-    ));
-    report.plots.push(envelope_plot(
         table,
-        &|x| t_from(x),
+        &t_from,
         end,
-        "Regular waves: wave height along the flume",
-        Some(("linear theory H", h)),
-    ));
+        ("linear theory H", h),
+    );
     report
 }
 
@@ -299,6 +295,32 @@ fn envelope(table: &GaugeTable, t_from: &dyn Fn(f64) -> f64, end: f64) -> Vec<(f
         .collect();
     v.sort_by(|a, b| a.0.total_cmp(&b.0));
     v
+}
+
+/// The two plots of a flat-flume case `what`: η(t) at the gauges (`curves`) and the
+/// wave-height envelope along the flume against `reference` (label, height).
+fn push_flat_flume_plots(
+    report: &mut WaveReport,
+    what: &str,
+    curves: Vec<Curve>,
+    table: &GaugeTable,
+    t_from: &dyn Fn(f64) -> f64,
+    end: f64,
+    reference: (&str, f64),
+) {
+    report.plots.push((
+        format!("{what}: surface elevation"),
+        "t (s)".into(),
+        "eta (m)".into(),
+        curves,
+    ));
+    report.plots.push(envelope_plot(
+        table,
+        t_from,
+        end,
+        &format!("{what}: wave height along the flume"),
+        Some(reference),
+    ));
 }
 
 fn envelope_plot(
@@ -428,19 +450,15 @@ pub fn cnoidal_waves(case: &CaseSpec, table: &GaugeTable) -> WaveReport {
             )
         })
         .collect();
-    report.plots.push((
-        "Cnoidal waves: surface elevation".into(),
-        "t (s)".into(),
-        "eta (m)".into(),
+    push_flat_flume_plots(
+        &mut report,
+        "Cnoidal waves",
         curves,
-    ));
-    report.plots.push(envelope_plot(
         table,
-        &|x| t_from(x),
+        &t_from,
         end,
-        "Cnoidal waves: wave height along the flume",
-        Some(("target H", h)),
-    ));
+        ("target H", h),
+    );
     report
 }
 

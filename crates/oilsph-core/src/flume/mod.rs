@@ -218,6 +218,14 @@ fn wavemaker(
             Some(x) => Ok(x),
         }
     };
+    let height = || need("height", w.height, "give the wave height H in m");
+    let depth = || {
+        need(
+            "depth",
+            w.depth,
+            "give the still-water depth at the paddle in m",
+        )
+    };
     let gy = -case.physics.gravity[1];
     let g = || -> Result<Real, CaseError> {
         if gy > 0.0 && gy.is_finite() {
@@ -253,12 +261,8 @@ fn wavemaker(
                     ))
                 }
                 (Some(_), None) => {
-                    let h = need("height", w.height, "give the wave height H in m")?;
-                    let d = need(
-                        "depth",
-                        w.depth,
-                        "give the still-water depth at the paddle in m",
-                    )?;
+                    let h = height()?;
+                    let d = depth()?;
                     let lin = LinearWave::new(period, d, g()?).map_err(|e| wave_error(e, kind))?;
                     let m = RegularPaddle::from_height(h, period, d, g()?)
                         .map_err(|e| wave_error(e, kind))?;
@@ -300,13 +304,9 @@ fn wavemaker(
             (Paddle::from(paddle), Some(period), what)
         }
         WaveKind::Cnoidal => {
-            let h = need("height", w.height, "give the wave height H in m")?;
+            let h = height()?;
             let period = need("period", w.period, "give the wave period T in s, e.g. 2.0")?;
-            let d = need(
-                "depth",
-                w.depth,
-                "give the still-water depth at the paddle in m",
-            )?;
+            let d = depth()?;
             let wave = CnoidalWave::new(h, period, d, g()?).map_err(|e| wave_error(e, kind))?;
             let m = CnoidalPaddle::new(wave, CnoidalPaddle::DEFAULT_STEPS)
                 .map_err(|e| wave_error(e, kind))?;
@@ -323,12 +323,8 @@ fn wavemaker(
             (Paddle::from(m), Some(period), what)
         }
         WaveKind::Solitary => {
-            let h = need("height", w.height, "give the wave height H in m")?;
-            let d = need(
-                "depth",
-                w.depth,
-                "give the still-water depth at the paddle in m",
-            )?;
+            let h = height()?;
+            let d = depth()?;
             let m = SolitaryPaddle::new(h, d, g()?, SolitaryPaddle::DEFAULT_STEPS)
                 .map_err(|e| wave_error(e, kind))?;
             let what = format!(
