@@ -11,10 +11,10 @@ use crate::kernel::{CubicSpline, Kernel, KernelKind, WendlandC2};
 use crate::math::{Real, Vector};
 use crate::neighbours::CellGrid;
 use crate::particles::{Kind, ParticleScratch, Particles};
-use crate::physics::rates::{self, RateInfo, Rates};
+use crate::physics::rates::{self, PrePass, RateInfo, Rates};
 use crate::physics::{
-    dynamic_boundary, shepard, surface_tension, wall_extrapolation, BoundaryModel, LaminarModel,
-    SphParams,
+    density_diffusion, dynamic_boundary, shepard, surface_tension, wall_extrapolation,
+    BoundaryModel, DiffusionModel, LaminarModel, SphParams,
 };
 use crate::setup::{self, CaseError};
 use rayon::prelude::*;
@@ -65,6 +65,8 @@ pub struct SphSystem {
     pub motion: Option<PistonMotion>,
     /// Scratch for the extrapolated wall pressures (Adami walls).
     wall_buf: Vec<Real>,
+    /// Renormalised density gradients of the last evaluation (Antuono diffusion only).
+    grad_rho: Vec<Vector>,
 }
 
 impl SphSystem {
@@ -153,23 +155,41 @@ impl RateSystem for SphSystem {
             grid,
             normals,
             unit_normals,
+            grad_rho,
             ..
         } = self;
         let eps = surface_tension::epsilon(params.h);
+        let antuono = params.diffusion == DiffusionModel::Antuono;
         match kernel {
             AnyKernel::Wendland(k) => {
                 if params.surface_tension.is_some() {
                     surface_tension::colour_normals(k, params, grid, p, normals);
                     surface_tension::unit_normals(normals, eps, unit_normals);
                 }
-                rates::compute(k, params, grid, p, normals, unit_normals, out)
+                if antuono {
+                    density_diffusion::renormalised_gradients(k, grid, p, grad_rho);
+                }
+                let pre = PrePass {
+                    normals,
+                    unit: unit_normals,
+                    grad_rho,
+                };
+                rates::compute(k, params, grid, p, pre, out)
             }
             AnyKernel::Cubic(k) => {
                 if params.surface_tension.is_some() {
                     surface_tension::colour_normals(k, params, grid, p, normals);
                     surface_tension::unit_normals(normals, eps, unit_normals);
                 }
-                rates::compute(k, params, grid, p, normals, unit_normals, out)
+                if antuono {
+                    density_diffusion::renormalised_gradients(k, grid, p, grad_rho);
+                }
+                let pre = PrePass {
+                    normals,
+                    unit: unit_normals,
+                    grad_rho,
+                };
+                rates::compute(k, params, grid, p, pre, out)
             }
         }
     }
@@ -351,6 +371,7 @@ impl Simulation {
                 evaluations: 0,
                 motion: fl.motion,
                 wall_buf: Vec::new(),
+                grad_rho: Vec::new(),
             },
             integrator: Integrator::new(case.time.integrator, case.time.verlet_euler_every),
             policy,

@@ -126,9 +126,22 @@ integrator = "verlet"
 /// hydrostatic term, or with its sign flipped, lets the water sink into the bed.
 #[test]
 fn adami_walls_hold_still_water_without_a_gap() {
+    still_adami_tank(ADAMI_TANK);
+}
+
+/// The same tank with the Antuono et al. (2010) δ-SPH: its renormalised gradients cancel
+/// the hydrostatic density gradient up to the free surface, so the water stays at rest
+/// just the same.
+#[test]
+fn antuono_diffusion_keeps_still_water_at_rest() {
+    still_adami_tank(&ADAMI_TANK.replace(r#""fourtakas""#, r#""antuono""#));
+}
+
+fn still_adami_tank(text: &str) {
+    assert!(text.contains("density_diffusion"));
     let dx = 0.02;
     let path = std::path::Path::new("adami_tank.toml");
-    let mut sim = oilsph_io::case_file::parse(ADAMI_TANK, path, &[])
+    let mut sim = oilsph_io::case_file::parse(text, path, &[])
         .expect("the tank parses")
         .simulation()
         .expect("the tank validates");

@@ -43,6 +43,9 @@ pub enum DiffusionModel {
     Molteni,
     /// Molteni–Colagrossi with the hydrostatic correction of Fourtakas et al. (2019).
     Fourtakas,
+    /// δ-SPH of Antuono et al. (2010): Molteni–Colagrossi less the renormalised density
+    /// gradients, consistent up to the free surface (a pass before the rate stage).
+    Antuono,
 }
 
 /// Form of the continuity equation (see [`continuity`]).

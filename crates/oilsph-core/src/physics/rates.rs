@@ -76,17 +76,27 @@ pub fn update_pressure(p: &mut Particles, params: &SphParams) {
         .for_each(|((pr, &rho), &ph)| *pr = phases[ph as usize].eos.pressure(rho) + p_b);
 }
 
-/// Evaluates all rates for particles sorted by `grid`. `p.press` must be current, and with
-/// surface tension `normals` must hold the colour normals of the current state
-/// ([`st::colour_normals`]) and `unit` their unit normals ([`st::unit_normals`]); otherwise
-/// both may be empty.
+/// What the passes before the rate stage computed, each in the particles' current order
+/// and empty when not needed.
+#[derive(Clone, Copy, Debug, Default)]
+pub struct PrePass<'a> {
+    /// Colour normals of the current state ([`st::colour_normals`]), with surface tension.
+    pub normals: &'a [Vector],
+    /// Their unit normals ([`st::unit_normals`]).
+    pub unit: &'a [Vector],
+    /// Renormalised density gradients ([`density_diffusion::renormalised_gradients`]), with
+    /// [`DiffusionModel::Antuono`].
+    pub grad_rho: &'a [Vector],
+}
+
+/// Evaluates all rates for particles sorted by `grid`. `p.press` must be current, and
+/// `pre` must hold what the case's terms need ([`PrePass`]).
 pub fn compute<K: Kernel>(
     kernel: &K,
     params: &SphParams,
     grid: &CellGrid,
     p: &Particles,
-    normals: &[Vector],
-    unit: &[Vector],
+    pre: PrePass<'_>,
     out: &mut Rates,
 ) -> RateInfo {
     let n = p.len();
@@ -98,7 +108,7 @@ pub fn compute<K: Kernel>(
         .with_min_len(256)
         .map(|(i, (acc, drho))| {
             let (a, d, info) = if p.kind[i] == Kind::Fluid {
-                fluid_particle(kernel, params, grid, p, normals, unit, i)
+                fluid_particle(kernel, params, grid, p, pre, i)
             } else {
                 boundary_particle(kernel, params, grid, p, i)
             };
@@ -115,10 +125,14 @@ fn fluid_particle<K: Kernel>(
     params: &SphParams,
     grid: &CellGrid,
     p: &Particles,
-    normals: &[Vector],
-    unit: &[Vector],
+    pre: PrePass<'_>,
     i: usize,
 ) -> (Vector, Real, RateInfo) {
+    let PrePass {
+        normals,
+        unit,
+        grad_rho,
+    } = pre;
     let h = params.h;
     let eta2 = params.eta2();
     let supp2 = kernel.support() * kernel.support();
@@ -136,6 +150,8 @@ fn fluid_particle<K: Kernel>(
     let diffusion = params.diffusion;
     let delta_h_c0 = params.delta * h * c_i;
     let rho0_i = ph.eos.rho0;
+    let antuono = diffusion == DiffusionModel::Antuono && !grad_rho.is_empty();
+    let grad_i = if antuono { grad_rho[i] } else { Vector::ZERO };
     let volume_form = params.continuity == ContinuityForm::Volume;
     let interfaces = !params.pairs.is_empty();
 
@@ -250,7 +266,18 @@ fn fluid_particle<K: Kernel>(
                     drho_ji -=
                         density_diffusion::hydrostatic_difference(rho0_i, params.gravity, dr, c_i);
                 }
-                drho += density_diffusion::pair(delta_h_c0, drho_ji, r2, f, eta2, m_j * inv_rho_j);
+                let vol_j = m_j * inv_rho_j;
+                drho += density_diffusion::pair(delta_h_c0, drho_ji, r2, f, eta2, vol_j);
+                if antuono {
+                    drho += density_diffusion::antuono_pair(
+                        delta_h_c0,
+                        grad_i,
+                        grad_rho[j],
+                        dr,
+                        f,
+                        vol_j,
+                    );
+                }
             }
         }
     }
@@ -375,7 +402,7 @@ mod tests {
         p.reorder(&perm, &mut ParticleScratch::default());
         update_pressure(&mut p, &prm);
         let mut out = Rates::default();
-        compute(&kernel, &prm, &grid, &p, &[], &[], &mut out);
+        compute(&kernel, &prm, &grid, &p, PrePass::default(), &mut out);
         let mut sum = Vector::ZERO;
         let mut scale = 0.0;
         for i in 0..p.len() {
@@ -440,12 +467,23 @@ mod tests {
             let mut unit = Vec::new();
             surface_tension::unit_normals(&normals, surface_tension::epsilon(prm.h), &mut unit);
             let mut out = Rates::default();
-            compute(&kernel, &prm, &grid, &p, &normals, &unit, &mut out);
+            compute(
+                &kernel,
+                &prm,
+                &grid,
+                &p,
+                PrePass {
+                    normals: &normals,
+                    unit: &unit,
+                    grad_rho: &[],
+                },
+                &mut out,
+            );
             let mut without = Rates::default();
             let mut bare = prm.clone();
             bare.pairs.clear();
             bare.surface_tension = None;
-            compute(&kernel, &bare, &grid, &p, &[], &[], &mut without);
+            compute(&kernel, &bare, &grid, &p, PrePass::default(), &mut without);
             let (mut sum, mut scale, mut change) = (Vector::ZERO, 0.0, 0.0);
             for i in 0..p.len() {
                 sum += out.acc[i] * p.mass[i];
@@ -496,7 +534,7 @@ mod tests {
                 p.reorder(&perm, &mut ParticleScratch::default());
                 update_pressure(&mut p, &prm);
                 let mut out = Rates::default();
-                compute(&kernel, &prm, &grid, &p, &[], &[], &mut out);
+                compute(&kernel, &prm, &grid, &p, PrePass::default(), &mut out);
                 let (mut num, mut den) = (0.0, 0.0);
                 for i in 0..p.len() {
                     let r = p.pos[i];
@@ -552,7 +590,7 @@ mod tests {
         p.reorder(&perm, &mut ParticleScratch::default());
         update_pressure(&mut p, &prm);
         let mut out = Rates::default();
-        compute(&kernel, &prm, &grid, &p, &[], &[], &mut out);
+        compute(&kernel, &prm, &grid, &p, PrePass::default(), &mut out);
         for i in 0..p.len() {
             assert!(out.drho[i].abs() < 1e-9, "dρ/dt = {}", out.drho[i]);
             assert!((out.acc[i] - prm.gravity).length() < 1e-9);
@@ -581,7 +619,7 @@ mod tests {
         p.reorder(&perm, &mut ParticleScratch::default());
         update_pressure(&mut p, &prm);
         let mut out = Rates::default();
-        compute(&kernel, &prm, &grid, &p, &[], &[], &mut out);
+        compute(&kernel, &prm, &grid, &p, PrePass::default(), &mut out);
         let right = (0..2).find(|&i| p.pos[i].x > 0.005).unwrap();
         assert!(out.acc[right].x > 0.0);
         assert!(out.acc[1 - right].x < 0.0);
