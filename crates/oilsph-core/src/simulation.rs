@@ -158,39 +158,10 @@ impl RateSystem for SphSystem {
             grad_rho,
             ..
         } = self;
-        let eps = surface_tension::epsilon(params.h);
-        let antuono = params.diffusion == DiffusionModel::Antuono;
+        let buffers = (normals, unit_normals, grad_rho);
         match kernel {
-            AnyKernel::Wendland(k) => {
-                if params.surface_tension.is_some() {
-                    surface_tension::colour_normals(k, params, grid, p, normals);
-                    surface_tension::unit_normals(normals, eps, unit_normals);
-                }
-                if antuono {
-                    density_diffusion::renormalised_gradients(k, grid, p, grad_rho);
-                }
-                let pre = PrePass {
-                    normals,
-                    unit: unit_normals,
-                    grad_rho,
-                };
-                rates::compute(k, params, grid, p, pre, out)
-            }
-            AnyKernel::Cubic(k) => {
-                if params.surface_tension.is_some() {
-                    surface_tension::colour_normals(k, params, grid, p, normals);
-                    surface_tension::unit_normals(normals, eps, unit_normals);
-                }
-                if antuono {
-                    density_diffusion::renormalised_gradients(k, grid, p, grad_rho);
-                }
-                let pre = PrePass {
-                    normals,
-                    unit: unit_normals,
-                    grad_rho,
-                };
-                rates::compute(k, params, grid, p, pre, out)
-            }
+            AnyKernel::Wendland(k) => evaluate(k, params, grid, p, buffers, out),
+            AnyKernel::Cubic(k) => evaluate(k, params, grid, p, buffers, out),
         }
     }
 
@@ -210,6 +181,31 @@ impl RateSystem for SphSystem {
                 }
             });
     }
+}
+
+/// The passes before the rate stage that the case needs (colour normals with surface
+/// tension, renormalised density gradients with Antuono diffusion), then the rate stage.
+fn evaluate<K: Kernel>(
+    k: &K,
+    params: &SphParams,
+    grid: &CellGrid,
+    p: &Particles,
+    (normals, unit_normals, grad_rho): (&mut Vec<Vector>, &mut Vec<Vector>, &mut Vec<Vector>),
+    out: &mut Rates,
+) -> RateInfo {
+    if params.surface_tension.is_some() {
+        surface_tension::colour_normals(k, params, grid, p, normals);
+        surface_tension::unit_normals(normals, surface_tension::epsilon(params.h), unit_normals);
+    }
+    if params.diffusion == DiffusionModel::Antuono {
+        density_diffusion::renormalised_gradients(k, grid, p, grad_rho);
+    }
+    let pre = PrePass {
+        normals,
+        unit: unit_normals,
+        grad_rho,
+    };
+    rates::compute(k, params, grid, p, pre, out)
 }
 
 /// The capillary time-step bound Δt ≤ 0.25 √(ρ_min h³ / (2π σ)) (s) of Brackbill, Kothe &
