@@ -454,6 +454,31 @@ pub fn cnoidal_waves(case: &CaseSpec, table: &GaugeTable) -> WaveReport {
         ));
         profiles.push((format!("SPH at x = {x:.3} m"), shifted));
     }
+    // The first harmonic split into the wave from the paddle and one travelling back
+    // (information, as for regular waves: a reflecting damping zone shows as heights
+    // alternating between gauges L/4 apart). The cnoidal wave's harmonics are bound, so the
+    // first one travels with the cnoidal wavenumber 2π/L.
+    let x: Vec<f64> = idx.iter().map(|&k| table.x[k]).collect();
+    let recs: Vec<&[f64]> = idx.iter().map(|&k| table.eta[k].as_slice()).collect();
+    let t0 = t_from(x[x.len() - 1]);
+    let k = 2.0 * std::f64::consts::PI / l;
+    if let Some((hi, hr)) = incident_reflected(&x, &table.t, &recs, t, k, t0, end) {
+        report.checks.push(Metric::info(
+            "incident_first_harmonic",
+            &format!(
+                "first-harmonic height of the wave travelling from the paddle over the gauges 1-3 L (Mansard & Funke 1980), t from {t0:.2} s; first-order cnoidal theory: {:.4} m",
+                2.0 * wave.first_harmonic_amplitude()
+            ),
+            hi,
+            "m",
+        ));
+        report.checks.push(Metric::info(
+            "reflection_coefficient",
+            "reflected over incident first-harmonic height along the same gauges",
+            hr / hi,
+            "-",
+        ));
+    }
     report.plots.push((
         "Cnoidal waves: profile over one period".into(),
         "t/T".into(),
@@ -867,6 +892,26 @@ mod tests {
         let r = cnoidal_waves(&spec, &synthetic(&spec, 18.0, &f));
         assert!(r.checks.len() >= 8, "{:?}", r.checks);
         assert!(failures(&r).is_empty(), "{:?}", failures(&r));
+        let value = |r: &WaveReport, name: &str| {
+            r.checks
+                .iter()
+                .find(|c| c.name == name)
+                .map(|c| c.value)
+                .unwrap_or(f64::NAN)
+        };
+        let a1 = w.first_harmonic_amplitude();
+        assert!((a1 - 0.0597).abs() < 0.0005, "{a1}");
+        assert!((value(&r, "incident_first_harmonic") - 2.0 * a1).abs() < 0.002 * a1);
+        assert!(value(&r, "reflection_coefficient") < 0.01);
+        // A tenth of the first harmonic travelling back shows as reflection.
+        let back = move |x: f64, t: f64| {
+            f(x, t) + 0.1 * a1 * (2.0 * PI * (-x / w.length - t / 2.0) + 0.7).cos()
+        };
+        let kr = value(
+            &cnoidal_waves(&spec, &synthetic(&spec, 18.0, &back)),
+            "reflection_coefficient",
+        );
+        assert!((kr - 0.1).abs() < 0.01, "K_R {kr}");
         // A sinusoid of the same height has the wrong crest and trough (its profile is
         // within 10 % of H of this cnoidal wave, m = 0.87).
         let sine = |x: f64, t: f64| {

@@ -287,6 +287,21 @@ impl CnoidalWave {
         self.trough + self.h_wave
     }
 
+    /// Amplitude a₁ (m) of the first harmonic of the profile, η = Σ a_n cos(n θ + φ_n):
+    /// a₁ = 2 |⟨η e^{−iθ}⟩| over a period, by the trapezoidal rule on 4096 points (spectrally
+    /// accurate for a smooth periodic profile).
+    pub fn first_harmonic_amplitude(&self) -> f64 {
+        let n = 4096;
+        let (mut re, mut im) = (0.0, 0.0);
+        for j in 0..n {
+            let phase = 2.0 * std::f64::consts::PI * j as f64 / n as f64;
+            let eta = self.elevation(0.0, -self.period * j as f64 / n as f64);
+            re += eta * phase.cos();
+            im += eta * phase.sin();
+        }
+        2.0 * (re * re + im * im).sqrt() / n as f64
+    }
+
     /// Ursell number U_r = H L² / d³ = 16 m K² / 3 (dimensionless).
     pub fn ursell(&self) -> f64 {
         self.h_wave * self.length * self.length / (self.depth * self.depth * self.depth)
@@ -498,5 +513,16 @@ mod tests {
         assert!(CnoidalWave::new(-0.1, 2.0, 0.4, G).is_err());
         assert!(CnoidalWave::from_m1(0.1, 0.4, G, 0.0).is_err());
         assert!(CnoidalWave::from_m1(0.1, 0.4, G, 1.0).is_err());
+    }
+
+    /// The Ting & Kirby wave (H 0.125 m, T 2 s, d 0.4 m, m ≈ 0.87): its first harmonic
+    /// against an independent Fourier sum (numpy: cn from the amplitude φ(u) by quadrature
+    /// of 1/√(1 − m sin²φ), 4000 points) of 0.05968 m, well below the H/2 of a sinusoid.
+    #[test]
+    fn first_harmonic_of_a_peaked_cnoidal_wave() {
+        let w = CnoidalWave::new(0.125, 2.0, 0.4, G).unwrap();
+        let a1 = w.first_harmonic_amplitude();
+        assert!((a1 - 0.05968).abs() < 0.003 * 0.05968, "{a1}");
+        assert!(a1 < 0.5 * 0.125 * 0.97);
     }
 }
