@@ -269,23 +269,17 @@ pub fn regular_waves(case: &CaseSpec, table: &GaugeTable) -> WaveReport {
     ));
     // The incident and reflected waves along the same gauges (information: the issue sets
     // no target; a reflection shows as heights alternating between gauges L/4 apart).
+    let what = format!(
+        "first-harmonic height of the wave travelling from the paddle, split from the reflected one over the gauges 2-4 L (Mansard & Funke 1980), t from {t0:.2} s"
+    );
     let k = 2.0 * std::f64::consts::PI / l;
-    if let Some((hi, hr)) = incident_reflected(&x, &table.t, &recs, t, k, t0, end) {
-        report.checks.push(Metric::info(
-            "incident_height",
-            &format!(
-                "first-harmonic height of the wave travelling from the paddle, split from the reflected one over the gauges 2-4 L (Mansard & Funke 1980), t from {t0:.2} s"
-            ),
-            hi,
-            "m",
-        ));
-        report.checks.push(Metric::info(
-            "reflection_coefficient",
-            "reflected over incident first-harmonic height along the same gauges",
-            hr / hi,
-            "-",
-        ));
-    }
+    push_reflection(
+        &mut report,
+        (&x, table, &recs),
+        (t, k, t0, end),
+        "incident_height",
+        &what,
+    );
     // Plots: records at 2, 3 and 4 L; the height envelope.
     let mut curves = Vec::new();
     for r in [2.0, 3.0, 4.0] {
@@ -358,6 +352,28 @@ fn envelope_plot(
         curves.push((label.to_string(), vec![(first.0, h), (last.0, h)]));
     }
     (title.into(), "x (m)".into(), "H (m)".into(), curves)
+}
+
+/// Pushes the incident first-harmonic height (named `incident`) and the reflection
+/// coefficient, as information, from the Mansard & Funke split of the gauges at x (m) with
+/// records `recs` at period T (s) and wavenumber k (rad/m) over [t0, t1] (s); nothing when
+/// the split is impossible.
+fn push_reflection(
+    report: &mut WaveReport,
+    (x, table, recs): (&[f64], &GaugeTable, &[&[f64]]),
+    (period, k, t0, t1): (f64, f64, f64, f64),
+    incident: &str,
+    what: &str,
+) {
+    if let Some((hi, hr)) = incident_reflected(x, &table.t, recs, period, k, t0, t1) {
+        report.checks.push(Metric::info(incident, what, hi, "m"));
+        report.checks.push(Metric::info(
+            "reflection_coefficient",
+            "reflected over incident first-harmonic height along the same gauges",
+            hr / hi,
+            "-",
+        ));
+    }
 }
 
 /// Cnoidal waves (`cnoidal_flat`): at the gauges one to three wavelengths from the paddle
@@ -461,24 +477,19 @@ pub fn cnoidal_waves(case: &CaseSpec, table: &GaugeTable) -> WaveReport {
     let x: Vec<f64> = idx.iter().map(|&k| table.x[k]).collect();
     let recs: Vec<&[f64]> = idx.iter().map(|&k| table.eta[k].as_slice()).collect();
     let t0 = t_from(x[x.len() - 1]);
+    let what = format!(
+        "first-harmonic height of the wave travelling from the paddle over the gauges 1-3 L (Mansard & Funke 1980), t from {t0:.2} s; first-order cnoidal theory: {:.4} m",
+        2.0 * wave.first_harmonic_amplitude()
+    );
     let k = 2.0 * std::f64::consts::PI / l;
-    if let Some((hi, hr)) = incident_reflected(&x, &table.t, &recs, t, k, t0, end) {
-        report.checks.push(Metric::info(
-            "incident_first_harmonic",
-            &format!(
-                "first-harmonic height of the wave travelling from the paddle over the gauges 1-3 L (Mansard & Funke 1980), t from {t0:.2} s; first-order cnoidal theory: {:.4} m",
-                2.0 * wave.first_harmonic_amplitude()
-            ),
-            hi,
-            "m",
-        ));
-        report.checks.push(Metric::info(
-            "reflection_coefficient",
-            "reflected over incident first-harmonic height along the same gauges",
-            hr / hi,
-            "-",
-        ));
-    }
+    let name = "incident_first_harmonic";
+    push_reflection(
+        &mut report,
+        (&x, table, &recs),
+        (t, k, t0, end),
+        name,
+        &what,
+    );
     report.plots.push((
         "Cnoidal waves: profile over one period".into(),
         "t/T".into(),
@@ -825,6 +836,14 @@ mod tests {
         GaugeTable { t, x, eta }
     }
 
+    /// The value of the metric `name`, NaN when it is missing.
+    fn value(r: &WaveReport, name: &str) -> f64 {
+        r.checks
+            .iter()
+            .find(|c| c.name == name)
+            .map_or(f64::NAN, |c| c.value)
+    }
+
     fn failures(r: &WaveReport) -> Vec<String> {
         r.checks
             .iter()
@@ -851,13 +870,6 @@ mod tests {
         assert!(good.checks.len() >= 11, "{:?}", good.checks);
         assert!(failures(&good).is_empty(), "{:?}", failures(&good));
         assert!(!good.plots.is_empty());
-        let value = |r: &WaveReport, name: &str| {
-            r.checks
-                .iter()
-                .find(|c| c.name == name)
-                .map(|c| c.value)
-                .unwrap_or(f64::NAN)
-        };
         assert!((value(&good, "incident_height") - 0.05).abs() < 0.001);
         assert!(value(&good, "reflection_coefficient") < 0.01);
         // A wave of a fifth of the height travelling back shows as reflection.
@@ -892,13 +904,6 @@ mod tests {
         let r = cnoidal_waves(&spec, &synthetic(&spec, 18.0, &f));
         assert!(r.checks.len() >= 8, "{:?}", r.checks);
         assert!(failures(&r).is_empty(), "{:?}", failures(&r));
-        let value = |r: &WaveReport, name: &str| {
-            r.checks
-                .iter()
-                .find(|c| c.name == name)
-                .map(|c| c.value)
-                .unwrap_or(f64::NAN)
-        };
         let a1 = w.first_harmonic_amplitude();
         assert!((a1 - 0.0597).abs() < 0.0005, "{a1}");
         assert!((value(&r, "incident_first_harmonic") - 2.0 * a1).abs() < 0.002 * a1);
