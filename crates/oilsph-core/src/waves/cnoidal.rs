@@ -48,6 +48,7 @@
 //! * Rostami Hosseinkhani et al. (2018) — cnoidal waves from a piston paddle
 //!   in the oil-under-waves set-up.
 
+use super::analysis::first_harmonic;
 use super::elliptic::{ellipke_complement, jacobi_complement};
 use super::error::{positive, WaveError};
 
@@ -287,19 +288,15 @@ impl CnoidalWave {
         self.trough + self.h_wave
     }
 
-    /// Amplitude a₁ (m) of the first harmonic of the profile, η = Σ a_n cos(n θ + φ_n):
-    /// a₁ = 2 |⟨η e^{−iθ}⟩| over a period, by the trapezoidal rule on 4096 points (spectrally
-    /// accurate for a smooth periodic profile).
+    /// Amplitude a₁ (m) of the first harmonic of the profile, η = Σ a_n cos(n θ + φ_n): the
+    /// least-squares fit of [`first_harmonic`] over one period sampled at 4096 points
+    /// (the Fourier coefficient, spectrally accurate for a smooth periodic profile).
     pub fn first_harmonic_amplitude(&self) -> f64 {
         let n = 4096;
-        let (mut re, mut im) = (0.0, 0.0);
-        for j in 0..n {
-            let phase = 2.0 * std::f64::consts::PI * j as f64 / n as f64;
-            let eta = self.elevation(0.0, -self.period * j as f64 / n as f64);
-            re += eta * phase.cos();
-            im += eta * phase.sin();
-        }
-        2.0 * (re * re + im * im).sqrt() / n as f64
+        let t: Vec<f64> = (0..n).map(|j| self.period * j as f64 / n as f64).collect();
+        let eta: Vec<f64> = t.iter().map(|&tj| self.elevation(0.0, tj)).collect();
+        let omega = 2.0 * std::f64::consts::PI / self.period;
+        first_harmonic(&t, &eta, omega, 0.0, self.period).map_or(f64::NAN, |(re, im)| re.hypot(im))
     }
 
     /// Ursell number U_r = H L² / d³ = 16 m K² / 3 (dimensionless).
