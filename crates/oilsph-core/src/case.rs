@@ -13,10 +13,16 @@ use crate::physics::{
 };
 use serde::{Deserialize, Serialize};
 
+pub mod bodies;
 pub mod flume;
+pub mod monitors;
+pub mod resolve;
+pub use bodies::{BodyShapeKind, BodySpec, MotionKind, MotionSpec};
 pub use flume::{
     DampingSpec, GaugeLineSpec, GaugesSpec, TableInterpolationSpec, WaveKind, WavemakerSpec,
 };
+pub use monitors::{MonitorKind, MonitorSpec};
+pub use resolve::{Case, CaseError};
 
 /// Every default value of a case, in one place.
 pub mod defaults {
@@ -114,6 +120,12 @@ pub struct CaseSpec {
     /// Walls as polylines.
     #[serde(default)]
     pub walls: Vec<WallSpec>,
+    /// Solid bodies: discs, rectangles, plates, polygons, booms.
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
+    pub bodies: Vec<BodySpec>,
+    /// Monitors of where each phase is (`monitors.csv`).
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
+    pub monitors: Vec<MonitorSpec>,
     /// Numerical wave flume: a piston wavemaker driving one wall (see [`flume`]).
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub wavemaker: Option<WavemakerSpec>,
@@ -261,10 +273,14 @@ pub enum WallSide {
     Right,
 }
 
-/// A wall: a polyline of dynamic boundary particles.
+/// A wall: a polyline of boundary particles, a fixed body (or the paddle).
 #[derive(Clone, Debug, Serialize, Deserialize, PartialEq)]
 #[serde(deny_unknown_fields)]
 pub struct WallSpec {
+    /// Name of the wall's body (default `wall<k>`, or `paddle` for the wavemaker's wall):
+    /// letters, digits, `_` and `-`, unique among walls and bodies.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub name: Option<String>,
     /// Vertices of the polyline (m).
     pub points: Vec<Coords>,
     /// Join the last vertex to the first.
@@ -391,6 +407,9 @@ pub struct OutputSpec {
     /// Diagnostics interval (s); default a tenth of the snapshot interval.
     #[serde(default)]
     pub diagnostics_interval: Option<Real>,
+    /// Monitors interval (s); default the diagnostics interval.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub monitors_interval: Option<Real>,
     /// Write VTK snapshots.
     #[serde(default = "defaults::yes")]
     pub vtk: bool,
@@ -401,6 +420,7 @@ impl Default for OutputSpec {
         Self {
             interval: None,
             diagnostics_interval: None,
+            monitors_interval: None,
             vtk: true,
         }
     }

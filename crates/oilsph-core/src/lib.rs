@@ -12,13 +12,16 @@
 // Struct-of-arrays code indexes several arrays by the same particle index.
 #![allow(clippy::needless_range_loop)]
 
+pub mod bodies;
 pub mod case;
 pub mod diagnostics;
 pub mod eos;
 pub mod flume;
+pub mod geometry;
 pub mod integrate;
 pub mod kernel;
 pub mod math;
+pub mod monitors;
 pub mod neighbours;
 pub mod particles;
 pub mod physics;
@@ -27,6 +30,5 @@ pub mod simulation;
 pub mod timestep;
 pub mod waves;
 
-pub use case::CaseSpec;
-pub use setup::CaseError;
+pub use case::{Case, CaseError, CaseSpec};
 pub use simulation::{Instability, Simulation};

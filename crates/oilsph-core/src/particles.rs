@@ -16,21 +16,24 @@ pub enum Kind {
     /// Fluid particle: moves with the flow.
     #[default]
     Fluid = 0,
-    /// Fixed wall particle (dynamic boundary condition, Crespo et al. 2007).
-    Wall = 1,
-    /// Boundary particle with prescribed motion (piston wavemaker, …).
-    Moving = 2,
-    /// Boundary particle of a body (a boom, …), fixed or moving with its body.
-    Body = 3,
+    /// Boundary particle of a body (a wall, the paddle, a boom, …): it moves as its body
+    /// does (see [`crate::bodies`]); its pressure comes from the boundary model.
+    Boundary = 1,
 }
 
 impl Kind {
-    /// True for the boundary kinds (anything that is not fluid).
+    /// True for boundary particles.
     #[inline]
     pub fn is_boundary(self) -> bool {
         self != Kind::Fluid
     }
 }
+
+/// The `body` of a fluid particle, which belongs to none.
+pub const NO_BODY: u16 = u16::MAX;
+
+/// The `thin` of a particle that is not in a thin part of a body.
+pub const NO_THIN: u16 = u16::MAX;
 
 macro_rules! particle_fields {
     ($($(#[doc = $doc:literal])* $name:ident : $ty:ty,)*) => {
@@ -87,8 +90,11 @@ particle_fields! {
     phase: u8,
     /// Particle kind.
     kind: Kind,
-    /// Group: the index of the fluid region or wall/body that created the particle.
-    group: u16,
+    /// Body: the index of the particle's body in the body table ([`NO_BODY`] for fluid).
+    body: u16,
+    /// Thin part: the index of the thin plate of a body the particle belongs to, in the
+    /// table of thin parts ([`NO_THIN`] for every other particle).
+    thin: u16,
     /// Stable identifier, the index at creation.
     id: u32,
     /// Initial position (m), the reference for prescribed motions.
@@ -116,8 +122,8 @@ pub struct NewParticle {
     pub phase: u8,
     /// Kind.
     pub kind: Kind,
-    /// Group index.
-    pub group: u16,
+    /// Body index ([`NO_BODY`] for fluid).
+    pub body: u16,
 }
 
 impl Particles {
@@ -142,7 +148,8 @@ impl Particles {
         self.mass.push(p.mass);
         self.phase.push(p.phase);
         self.kind.push(p.kind);
-        self.group.push(p.group);
+        self.body.push(p.body);
+        self.thin.push(NO_THIN);
         self.id.push(id);
         self.home.push(p.pos);
         self.pos_n.push(p.pos);
@@ -151,8 +158,8 @@ impl Particles {
     }
 
     /// Number of particles of each kind, indexed by `Kind as usize`.
-    pub fn count_kinds(&self) -> [usize; 4] {
-        let mut c = [0; 4];
+    pub fn count_kinds(&self) -> [usize; 2] {
+        let mut c = [0; 2];
         for k in &self.kind {
             c[*k as usize] += 1;
         }
@@ -174,8 +181,12 @@ mod tests {
                 rho: 1000.0 + i as Real,
                 mass: 1.0,
                 phase: i as u8,
-                kind: if i % 2 == 0 { Kind::Fluid } else { Kind::Wall },
-                group: i as u16,
+                kind: if i % 2 == 0 {
+                    Kind::Fluid
+                } else {
+                    Kind::Boundary
+                },
+                body: i as u16,
             });
         }
         let perm = [4u32, 2, 0, 1, 3];
@@ -188,8 +199,8 @@ mod tests {
             assert_eq!(p.vel_n[k].x, -(old as Real));
             assert_eq!(p.rho_n[k], 1000.0 + old as Real);
             assert_eq!(p.phase[k], old as u8);
-            assert_eq!(p.group[k], old as u16);
+            assert_eq!(p.body[k], old as u16);
         }
-        assert_eq!(p.count_kinds(), [3, 2, 0, 0]);
+        assert_eq!(p.count_kinds(), [3, 2]);
     }
 }

@@ -4,19 +4,20 @@
 //! particles leaving the domain and a collapsing Δt stop the run with an [`Instability`]
 //! that says what happened, when and where.
 
-use crate::case::CaseSpec;
-use crate::flume::{self, DampingZone, Gauges, PistonMotion};
-use crate::integrate::{DtContext, DtPolicy, Integrator, RateSystem, StepReport};
+use crate::bodies::{Bodies, BodyState};
+use crate::case::{Case, CaseError, CaseSpec};
+use crate::flume::{self, DampingZone, Gauges};
+use crate::integrate::{DtPolicy, Integrator, RateSystem, StepReport};
 use crate::kernel::{CubicSpline, Kernel, KernelKind, WendlandC2};
 use crate::math::{Real, Vector};
 use crate::neighbours::CellGrid;
-use crate::particles::{Kind, ParticleScratch, Particles};
+use crate::particles::{Kind, ParticleScratch, Particles, NO_THIN};
 use crate::physics::rates::{self, PrePass, RateInfo, Rates};
 use crate::physics::{
     density_diffusion, dynamic_boundary, shepard, surface_tension, wall_extrapolation,
-    BoundaryModel, DiffusionModel, LaminarModel, SphParams,
+    BoundaryModel, DiffusionModel, SphParams,
 };
-use crate::setup::{self, CaseError};
+use crate::setup;
 use rayon::prelude::*;
 use serde::{Deserialize, Serialize};
 
@@ -61,12 +62,18 @@ pub struct SphSystem {
     /// Their unit normals n̂ (zero below ε).
     unit_normals: Vec<Vector>,
     evaluations: u64,
-    /// Prescribed motion of the wavemaker's particles (wave flume), if any.
-    pub motion: Option<PistonMotion>,
+    /// The bodies: walls, the paddle, booms.
+    pub bodies: Bodies,
     /// Scratch for the extrapolated wall pressures (Adami walls).
-    wall_buf: Vec<Real>,
+    wall_buf: Vec<[Real; 2]>,
+    /// Adami walls with thin plates: each particle's (P, ρ) seen from its plate's back.
+    back: Vec<(Real, Real)>,
+    /// For every particle, the thin plate within one support of it (with thin plates).
+    near_thin: Vec<u16>,
     /// Renormalised density gradients of the last evaluation (Antuono diffusion only).
     grad_rho: Vec<Vector>,
+    /// Whether the next evaluation gathers the boundary particles' loads.
+    loads: bool,
 }
 
 impl SphSystem {
@@ -115,14 +122,11 @@ impl SphSystem {
 
 impl SphSystem {
     /// Sets the boundary particles' pressure and density from the fluid (Adami walls), with
-    /// the wavemaker's acceleration at time `t` (s) for its particles.
+    /// each moving body's acceleration at time `t` (s) for its particles.
     fn extrapolate_wall_pressure(&mut self, t: Real, p: &mut Particles) {
-        let paddle = self
-            .motion
-            .as_ref()
-            .map(|m| (m.group(), m.direction() * m.acceleration(t)));
-        let accel = move |i: usize, p: &Particles| match paddle {
-            Some((g, a)) if p.kind[i] == Kind::Moving && p.group[i] == g => a,
+        let fields = self.bodies.accelerations(t);
+        let accel = move |i: usize, p: &Particles| match fields.get(p.body[i] as usize) {
+            Some(Some(f)) => f.at(p.pos[i]),
             _ => Vector::ZERO,
         };
         let Self {
@@ -130,14 +134,54 @@ impl SphSystem {
             kernel,
             grid,
             wall_buf,
+            back,
+            bodies,
             ..
         } = self;
+        let thin = &bodies.thin;
         match kernel {
             AnyKernel::Wendland(k) => {
-                wall_extrapolation::apply(k, params, grid, p, accel, wall_buf);
+                wall_extrapolation::apply(k, params, grid, p, accel, thin, wall_buf, back);
             }
-            AnyKernel::Cubic(k) => wall_extrapolation::apply(k, params, grid, p, accel, wall_buf),
+            AnyKernel::Cubic(k) => {
+                wall_extrapolation::apply(k, params, grid, p, accel, thin, wall_buf, back)
+            }
         }
+    }
+
+    /// Finds, for every fluid particle, the thin plate within one support of it.
+    fn mark_near_thin(&mut self, p: &Particles) {
+        self.near_thin.clear();
+        let plates = &self.bodies.thin;
+        if plates.is_empty() {
+            return;
+        }
+        let reach = self.kernel.support();
+        self.near_thin
+            .par_extend((0..p.len()).into_par_iter().with_min_len(1024).map(|i| {
+                if p.kind[i] != Kind::Fluid {
+                    return NO_THIN;
+                }
+                let mut best = (Real::INFINITY, NO_THIN);
+                for (k, plate) in plates.iter().enumerate() {
+                    let d = plate.distance(p.pos[i]) - 0.5 * plate.thickness;
+                    if d < reach && d < best.0 {
+                        best = (d, k as u16);
+                    }
+                }
+                best.1
+            }));
+    }
+
+    /// Computes the fluid's load on every body for the state `p` at time `t` (s), into
+    /// `self.bodies` (one rate evaluation of a copy of the state; `p` is not changed).
+    pub fn compute_loads(&mut self, t: Real, p: &Particles) {
+        let mut q = p.clone();
+        let mut rates = Rates::default();
+        self.loads = true;
+        self.rates(t, &mut q, &mut rates);
+        self.loads = false;
+        self.bodies.gather_loads(&q, &rates.acc);
     }
 }
 
@@ -145,8 +189,11 @@ impl RateSystem for SphSystem {
     fn rates(&mut self, t: Real, p: &mut Particles, out: &mut Rates) -> RateInfo {
         self.sort(p);
         rates::update_pressure(p, &self.params);
+        self.mark_near_thin(p);
         if self.params.boundary == BoundaryModel::Adami {
             self.extrapolate_wall_pressure(t, p);
+        } else {
+            self.back.clear();
         }
         self.evaluations += 1;
         let Self {
@@ -156,19 +203,27 @@ impl RateSystem for SphSystem {
             normals,
             unit_normals,
             grad_rho,
+            near_thin,
+            back,
+            bodies,
+            loads,
             ..
         } = self;
         let buffers = (normals, unit_normals, grad_rho);
+        let thin = ThinView {
+            near_thin,
+            thin: &bodies.thin,
+            back,
+            loads: *loads,
+        };
         match kernel {
-            AnyKernel::Wendland(k) => evaluate(k, params, grid, p, buffers, out),
-            AnyKernel::Cubic(k) => evaluate(k, params, grid, p, buffers, out),
+            AnyKernel::Wendland(k) => evaluate(k, params, grid, p, buffers, thin, out),
+            AnyKernel::Cubic(k) => evaluate(k, params, grid, p, buffers, thin, out),
         }
     }
 
     fn constrain(&mut self, t: Real, p: &mut Particles) {
-        if let Some(m) = &self.motion {
-            m.apply(t, p);
-        }
+        self.bodies.apply(t, p);
         let phases = &self.params.phases;
         p.rho
             .par_iter_mut()
@@ -183,6 +238,14 @@ impl RateSystem for SphSystem {
     }
 }
 
+/// What the rate stage needs of the bodies' thin plates, and whether it gathers loads.
+struct ThinView<'a> {
+    near_thin: &'a [u16],
+    thin: &'a [crate::bodies::ThinPlate],
+    back: &'a [(Real, Real)],
+    loads: bool,
+}
+
 /// The passes before the rate stage that the case needs (colour normals with surface
 /// tension, renormalised density gradients with Antuono diffusion), then the rate stage.
 fn evaluate<K: Kernel>(
@@ -191,6 +254,7 @@ fn evaluate<K: Kernel>(
     grid: &CellGrid,
     p: &Particles,
     (normals, unit_normals, grad_rho): (&mut Vec<Vector>, &mut Vec<Vector>, &mut Vec<Vector>),
+    thin: ThinView<'_>,
     out: &mut Rates,
 ) -> RateInfo {
     if params.surface_tension.is_some() {
@@ -204,6 +268,10 @@ fn evaluate<K: Kernel>(
         normals,
         unit: unit_normals,
         grad_rho,
+        near_thin: thin.near_thin,
+        thin: thin.thin,
+        back: thin.back,
+        boundary_loads: thin.loads,
     };
     rates::compute(k, params, grid, p, pre, out)
 }
@@ -284,6 +352,8 @@ pub enum Instability {
 pub struct Checkpoint {
     /// Particles, the integrator state included.
     pub particles: Particles,
+    /// The bodies' states, in index order.
+    pub bodies: Vec<BodyState>,
     /// Simulated time (s).
     pub time: Real,
     /// Steps taken.
@@ -297,8 +367,10 @@ pub struct Checkpoint {
 pub struct Simulation {
     /// Particles.
     pub particles: Particles,
-    /// Right-hand side.
+    /// Right-hand side (with the bodies).
     pub system: SphSystem,
+    /// The resolved case.
+    pub case: Case,
     integrator: Integrator,
     policy: DtPolicy,
     time: Real,
@@ -308,80 +380,60 @@ pub struct Simulation {
     dt_collapse_ratio: Real,
     last: Option<StepReport>,
     shepard_buf: Vec<Real>,
-    /// Warnings from the setup.
+    /// Warnings from the resolution and the set-up.
     pub warnings: Vec<String>,
     /// Wave flume: damping zones applied after every step.
     damping: Vec<DampingZone>,
     /// Wave flume: free-surface gauges.
     gauges: Option<Gauges>,
-    /// Wave flume: one line per wavemaker, damping zone and gauge set, for `oilsph check`.
-    pub flume_summary: Vec<String>,
+    /// One line per wavemaker, damping zone, gauge set, body and monitor, for `oilsph check`.
+    pub summary: Vec<String>,
 }
 
 impl Simulation {
-    /// Validates `case` and sets the simulation up at t = 0.
-    pub fn new(case: &CaseSpec) -> Result<Self, CaseError> {
-        let mut s = setup::build(case)?;
-        let (fl, fl_warnings) = flume::build(
-            case,
-            &mut s.particles,
-            s.params.dx,
-            s.domain_min,
-            s.domain_max,
-        )?;
-        s.warnings.extend(fl_warnings);
-        let h = s.params.h;
-        let kernel = AnyKernel::new(case.kernel, h);
-        let grid = CellGrid::new(s.domain_min, s.domain_max, kernel.support());
-        let nu_max = if s.params.laminar == LaminarModel::None {
-            0.0
-        } else {
-            s.params
-                .phases
-                .iter()
-                .map(|p| p.mu / p.eos.rho0)
-                .fold(0.0, Real::max)
-        };
-        let policy = match case.time.dt_fixed {
-            Some(dt) => DtPolicy::Fixed(dt),
-            None => DtPolicy::Variable(DtContext {
-                h,
-                cfl: case.time.cfl,
-                nu_max,
-                dt_max: case
-                    .time
-                    .dt_max
-                    .unwrap_or(Real::INFINITY)
-                    .min(capillary_dt(&s.params)),
-            }),
-        };
+    /// Validates `spec` and sets the simulation up at t = 0.
+    pub fn new(spec: &CaseSpec) -> Result<Self, CaseError> {
+        Self::from_case(Case::resolve(spec)?)
+    }
+
+    /// Sets the simulation of a resolved case up at t = 0.
+    pub fn from_case(case: Case) -> Result<Self, CaseError> {
+        let s = setup::build(&case)?;
+        let kernel = AnyKernel::new(case.kernel, case.h);
+        let grid = CellGrid::new(case.domain_min, case.domain_max, kernel.support());
+        let mut warnings = case.warnings.clone();
+        warnings.extend(s.warnings);
         Ok(Self {
             particles: s.particles,
             system: SphSystem {
-                params: s.params,
+                params: case.params.clone(),
                 kernel,
                 grid,
                 scratch: ParticleScratch::default(),
                 normals: Vec::new(),
                 unit_normals: Vec::new(),
                 evaluations: 0,
-                motion: fl.motion,
+                bodies: s.bodies,
                 wall_buf: Vec::new(),
+                back: Vec::new(),
+                near_thin: Vec::new(),
                 grad_rho: Vec::new(),
+                loads: false,
             },
-            integrator: Integrator::new(case.time.integrator, case.time.verlet_euler_every),
-            policy,
+            integrator: Integrator::new(case.time.scheme, case.time.verlet_euler_every),
+            policy: case.time.policy,
             time: 0.0,
-            domain_min: s.domain_min,
-            domain_max: s.domain_max,
+            domain_min: case.domain_min,
+            domain_max: case.domain_max,
             dt_first: None,
             dt_collapse_ratio: case.time.dt_collapse_ratio,
             last: None,
             shepard_buf: Vec::new(),
-            warnings: s.warnings,
-            damping: fl.damping,
-            gauges: fl.gauges,
-            flume_summary: fl.summary,
+            warnings,
+            damping: case.damping.clone(),
+            gauges: case.gauges.clone(),
+            summary: case.summary.clone(),
+            case,
         })
     }
 
@@ -492,6 +544,7 @@ impl Simulation {
     pub fn checkpoint(&self) -> Checkpoint {
         Checkpoint {
             particles: self.particles.clone(),
+            bodies: self.system.bodies.states(),
             time: self.time,
             steps: self.integrator.steps,
             dt_first: self.dt_first,
@@ -507,8 +560,11 @@ impl Simulation {
                 self.particles.len()
             ));
         }
+        self.system.bodies.restore_states(&c.bodies)?;
         self.particles = c.particles;
         self.time = c.time;
+        // Moving bodies' plates and states at the checkpoint's time.
+        self.system.bodies.apply(c.time, &mut self.particles);
         self.integrator.steps = c.steps;
         self.dt_first = c.dt_first;
         Ok(())
@@ -528,6 +584,30 @@ impl Simulation {
             AnyKernel::Wendland(k) => g.elevations(k, &self.particles),
             AnyKernel::Cubic(k) => g.elevations(k, &self.particles),
         }
+    }
+
+    /// The bodies.
+    pub fn bodies(&self) -> &Bodies {
+        &self.system.bodies
+    }
+
+    /// Computes the fluid's load on every body for the current state (see
+    /// [`SphSystem::compute_loads`]) and returns the bodies.
+    pub fn compute_loads(&mut self) -> &Bodies {
+        let t = self.time;
+        self.system.compute_loads(t, &self.particles);
+        &self.system.bodies
+    }
+
+    /// The values of the case's monitors for the current state, in the order of
+    /// [`crate::monitors::columns`].
+    pub fn monitor_values(&self) -> Vec<Real> {
+        crate::monitors::evaluate(
+            &self.case.monitors,
+            &self.particles,
+            self.case.dx,
+            self.case.params.phases.len(),
+        )
     }
 
     /// Number of fluid particles.

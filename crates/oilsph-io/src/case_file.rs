@@ -127,6 +127,7 @@ pub fn parse(text: &str, path: &Path, overrides: &[String]) -> Result<LoadedCase
         })?;
     let mut spec = spec;
     read_wavemaker_table(&mut spec, path)?;
+    read_body_tables(&mut spec, path)?;
     let name = spec.name.clone().unwrap_or_else(|| {
         path.file_stem()
             .map(|s| s.to_string_lossy().into_owned())
@@ -175,6 +176,45 @@ fn read_wavemaker_table(spec: &mut CaseSpec, path: &Path) -> Result<(), CaseFile
         )
     })?;
     w.samples = Some(samples);
+    Ok(())
+}
+
+/// For every body whose motion names a `table` (a rotation's angles), reads the file
+/// (relative to the case file's folder) into `samples`, as for the wavemaker.
+fn read_body_tables(spec: &mut CaseSpec, path: &Path) -> Result<(), CaseFileError> {
+    for (k, b) in spec.bodies.iter_mut().enumerate() {
+        let m = &mut b.motion;
+        let Some(name) = m.table.clone() else {
+            continue;
+        };
+        let field = format!("bodies[{k}].motion.table");
+        let field_err = |message: String, fix: &str| CaseFileError::Field {
+            path: path.to_path_buf(),
+            field: field.clone(),
+            message,
+            fix: fix.into(),
+        };
+        if m.samples.is_some() {
+            return Err(field_err(
+                "both table and samples are given".into(),
+                "give the angles as a file (table) or inline (samples), not both",
+            ));
+        }
+        let file = path.parent().unwrap_or(Path::new("")).join(&name);
+        let text = std::fs::read_to_string(&file).map_err(|e| {
+            field_err(
+                format!("cannot read the angle table {}: {e}", file.display()),
+                "give the path of a file of (t, angle in degrees) rows relative to the case file",
+            )
+        })?;
+        let samples = crate::gauges::parse_motion_table(&text).map_err(|msg| {
+            field_err(
+                format!("{}: {msg}", file.display()),
+                "write one sample per line: t (s) and the angle (degrees), separated by a comma or spaces",
+            )
+        })?;
+        m.samples = Some(samples);
+    }
     Ok(())
 }
 

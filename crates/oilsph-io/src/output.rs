@@ -1,12 +1,15 @@
-//! The output folder of a run: VTK snapshots with their `.pvd` series, `diagnostics.csv`
-//! and checkpoints, all written atomically.
+//! The output folder of a run: VTK snapshots with their `.pvd` series, `diagnostics.csv`,
+//! `monitors.csv`, `gauges.csv` and checkpoints, all written atomically.
 //!
 //! `diagnostics.csv` columns: `t` (s), `dt` (s), `kinetic_energy` (J/m in 2D), then for
 //! every phase P: `P_mass` (kg/m), `P_xc`, `P_yc` (centre of mass, m), `P_u`, `P_v`
 //! (mass-weighted mean velocity, m/s), `P_ymin`, `P_ymax` (lowest and highest particle, m),
 //! `P_count`, `P_area` (m²) and `P_circularity` (-) from the colour contour (NaN for the
-//! first phase and in single-phase runs; see `oilsph_core::diagnostics`).
-//! `gauges.csv` (wave flumes): see [`crate::gauges`].
+//! first phase and in single-phase runs; see `oilsph_core::diagnostics`); then for every
+//! body B (walls, the paddle, solids): `B_fx`, `B_fy` (the fluid's force on it, N/m) and
+//! `B_mz` (its moment about the body's reference point, N·m/m; see `oilsph_core::bodies`).
+//! `monitors.csv` (cases with `[[monitors]]`): `t`, then the columns of
+//! `oilsph_core::monitors`. `gauges.csv` (wave flumes): see [`crate::gauges`].
 
 use crate::atomic::write_atomic;
 use crate::pvd::{PvdError, PvdSeries};
@@ -57,8 +60,102 @@ fn io_err(path: &Path) -> impl FnOnce(std::io::Error) -> OutputError + '_ {
 pub const SERIES_FILE: &str = "snapshots.pvd";
 /// File name of the diagnostics table.
 pub const DIAGNOSTICS_FILE: &str = "diagnostics.csv";
+/// File name of the monitors table.
+pub const MONITORS_FILE: &str = "monitors.csv";
 /// File name of the checkpoint.
 pub const CHECKPOINT_FILE: &str = "checkpoint.bin";
+
+/// A CSV table kept in memory, one row per time, rewritten whole on every flush.
+#[derive(Debug)]
+struct Table {
+    file: &'static str,
+    header: String,
+    rows: Vec<String>,
+}
+
+impl Table {
+    fn new(file: &'static str, header: String) -> Self {
+        Self {
+            file,
+            header,
+            rows: Vec::new(),
+        }
+    }
+
+    /// The table with the rows of the file in `dir` up to time `t` (s), if it has the same
+    /// columns.
+    fn resumed(file: &'static str, header: String, dir: &Path, t: f64) -> Self {
+        let mut table = Self::new(file, header);
+        if let Ok(text) = std::fs::read_to_string(dir.join(file)) {
+            let mut lines = text.lines();
+            if lines.next() == Some(table.header.as_str()) {
+                for line in lines {
+                    if let Some(tt) = line.split(',').next().and_then(|s| s.parse::<f64>().ok()) {
+                        if tt <= t {
+                            table.rows.push(line.to_string());
+                        }
+                    }
+                }
+            }
+        }
+        table
+    }
+
+    fn push(&mut self, t: f64, values: impl IntoIterator<Item = f64>) {
+        let mut row = format!("{t}");
+        for v in values {
+            row.push_str(&format!(",{v}"));
+        }
+        self.rows.push(row);
+    }
+
+    fn write(&self, dir: &Path) -> Result<(), OutputError> {
+        let mut text = self.header.clone();
+        text.push('\n');
+        for r in &self.rows {
+            text.push_str(r);
+            text.push('\n');
+        }
+        let path = dir.join(self.file);
+        write_atomic(&path, text.as_bytes()).map_err(io_err(&path))
+    }
+}
+
+fn header(columns: impl IntoIterator<Item = String>) -> String {
+    let mut h = String::from("t");
+    for c in columns {
+        h.push(',');
+        h.push_str(&c);
+    }
+    h
+}
+
+/// The columns of `diagnostics.csv` after `t` for the phases and bodies of `sim`.
+pub fn diagnostics_columns(sim: &Simulation) -> Vec<String> {
+    let mut cols = vec!["dt".to_string(), "kinetic_energy".to_string()];
+    for p in &sim.params().phases {
+        for c in [
+            "mass",
+            "xc",
+            "yc",
+            "u",
+            "v",
+            "ymin",
+            "ymax",
+            "count",
+            "area",
+            "circularity",
+        ] {
+            cols.push(format!("{}_{c}", p.name));
+        }
+    }
+    for b in &sim.bodies().list {
+        for c in ["fx", "fy", "mz"] {
+            cols.push(format!("{}_{c}", b.name));
+        }
+    }
+    cols
+}
 
 /// The writer of one run's output folder.
 #[derive(Debug)]
@@ -66,102 +163,52 @@ pub struct RunOutput {
     dir: PathBuf,
     vtk: bool,
     series: PvdSeries,
-    header: String,
-    rows: Vec<(f64, String)>,
     snapshots: usize,
-    n_phases: usize,
-    /// `gauges.csv`: header and rows, when the case has gauges.
-    gauges: Option<(String, Vec<(f64, String)>)>,
+    diagnostics: Table,
+    monitors: Option<Table>,
+    gauges: Option<Table>,
 }
 
 impl RunOutput {
-    /// Creates (or empties the series of) the output folder `dir` for phases named `phases`.
-    pub fn create(dir: &Path, phases: &[String], vtk: bool) -> Result<Self, OutputError> {
+    /// Creates (or empties the series of) the output folder `dir` for `sim`'s case.
+    pub fn create(dir: &Path, sim: &Simulation) -> Result<Self, OutputError> {
         std::fs::create_dir_all(dir).map_err(io_err(dir))?;
-        let mut header = String::from("t,dt,kinetic_energy");
-        for p in phases {
-            for c in [
-                "mass",
-                "xc",
-                "yc",
-                "u",
-                "v",
-                "ymin",
-                "ymax",
-                "count",
-                "area",
-                "circularity",
-            ] {
-                header.push_str(&format!(",{p}_{c}"));
-            }
-        }
+        let (d, m, g) = Self::headers(sim);
         Ok(Self {
             dir: dir.to_path_buf(),
-            vtk,
+            vtk: sim.case.output.vtk,
             series: PvdSeries::new(),
-            header,
-            rows: Vec::new(),
             snapshots: 0,
-            n_phases: phases.len(),
-            gauges: None,
+            diagnostics: Table::new(DIAGNOSTICS_FILE, d),
+            monitors: m.map(|h| Table::new(MONITORS_FILE, h)),
+            gauges: g.map(|h| Table::new(crate::gauges::GAUGES_FILE, h)),
         })
     }
 
-    /// Re-opens an output folder to resume at time `t` (s): keeps the snapshots and
-    /// diagnostics rows up to `t`, drops later ones.
-    pub fn resume(dir: &Path, phases: &[String], vtk: bool, t: f64) -> Result<Self, OutputError> {
-        let mut out = Self::create(dir, phases, vtk)?;
+    fn headers(sim: &Simulation) -> (String, Option<String>, Option<String>) {
+        let phases: Vec<String> = sim.params().phases.iter().map(|p| p.name.clone()).collect();
+        let monitors = (!sim.case.monitors.is_empty())
+            .then(|| header(oilsph_core::monitors::columns(&sim.case.monitors, &phases)));
+        let gauges = sim.gauges().map(|g| crate::gauges::header(&g.names));
+        (header(diagnostics_columns(sim)), monitors, gauges)
+    }
+
+    /// Re-opens an output folder to resume `sim` at its time: keeps the snapshots and the
+    /// table rows up to that time (of tables with the same columns), drops later ones.
+    pub fn resume(dir: &Path, sim: &Simulation) -> Result<Self, OutputError> {
+        let t = sim.time();
+        let mut out = Self::create(dir, sim)?;
         let pvd = dir.join(SERIES_FILE);
         if pvd.exists() {
             out.series = PvdSeries::read(&pvd)?;
             out.series.truncate_after(t);
             out.snapshots = out.series.len();
         }
-        let csv = dir.join(DIAGNOSTICS_FILE);
-        if let Ok(text) = std::fs::read_to_string(&csv) {
-            for line in text.lines().skip(1) {
-                if let Some(tt) = line.split(',').next().and_then(|s| s.parse::<f64>().ok()) {
-                    if tt <= t {
-                        out.rows.push((tt, line.to_string()));
-                    }
-                }
-            }
-        }
+        let (d, m, g) = Self::headers(sim);
+        out.diagnostics = Table::resumed(DIAGNOSTICS_FILE, d, dir, t);
+        out.monitors = m.map(|h| Table::resumed(MONITORS_FILE, h, dir, t));
+        out.gauges = g.map(|h| Table::resumed(crate::gauges::GAUGES_FILE, h, dir, t));
         Ok(out)
-    }
-
-    /// Adds `gauges.csv` with one column per gauge of `names`. When resuming at time
-    /// `resume_at` (s), keeps the rows of the existing file up to that time and drops the
-    /// later ones, as for `diagnostics.csv`.
-    pub fn enable_gauges(&mut self, names: &[String], resume_at: Option<f64>) {
-        let header = crate::gauges::header(names);
-        let mut rows = Vec::new();
-        if let Some(t) = resume_at {
-            let csv = self.dir.join(crate::gauges::GAUGES_FILE);
-            if let Ok(text) = std::fs::read_to_string(&csv) {
-                let mut lines = text.lines();
-                // Keep old rows only if the columns are the same.
-                if lines.next() == Some(header.as_str()) {
-                    for line in lines {
-                        if let Some(tt) = line.split(',').next().and_then(|s| s.parse::<f64>().ok())
-                        {
-                            if tt <= t {
-                                rows.push((tt, line.to_string()));
-                            }
-                        }
-                    }
-                }
-            }
-        }
-        self.gauges = Some((header, rows));
-    }
-
-    /// Appends one row of gauge elevations `eta` (m) at time `t` (s), if gauges are enabled
-    /// (written by [`RunOutput::flush`] and every snapshot).
-    pub fn gauges(&mut self, t: f64, eta: &[f64]) {
-        if let Some((_, rows)) = &mut self.gauges {
-            rows.push((t, crate::gauges::row(t, eta)));
-        }
     }
 
     /// The output folder.
@@ -174,17 +221,17 @@ impl RunOutput {
         self.snapshots
     }
 
-    /// Appends one row of diagnostics for the current state (kept in memory; written by
-    /// [`RunOutput::flush`] and every snapshot).
-    pub fn diagnostics(&mut self, sim: &Simulation) {
-        let mut d = diagnostics::compute(&sim.particles, self.n_phases);
+    /// Appends one row of diagnostics for the current state, the bodies' loads included
+    /// (kept in memory; written by [`RunOutput::flush`] and every snapshot).
+    pub fn diagnostics(&mut self, sim: &mut Simulation) {
+        let n_phases = sim.params().phases.len();
+        let mut d = diagnostics::compute(&sim.particles, n_phases);
         let prm = sim.params();
         diagnostics::add_shapes(&mut d, &sim.particles, prm.h, prm.dx);
         let dt = sim.last_step().map(|s| s.dt).unwrap_or(0.0);
-        let mut row = format!("{},{},{}", sim.time(), dt, d.kinetic_energy);
+        let mut values = vec![dt, d.kinetic_energy];
         for s in &d.phases {
-            row.push_str(&format!(
-                ",{},{},{},{},{},{},{},{},{},{}",
+            values.extend([
                 s.mass,
                 s.centre.x,
                 s.centre.y,
@@ -192,12 +239,31 @@ impl RunOutput {
                 s.velocity.y,
                 s.ymin,
                 s.ymax,
-                s.count,
+                s.count as f64,
                 s.area,
-                s.circularity
-            ));
+                s.circularity,
+            ]);
         }
-        self.rows.push((sim.time(), row));
+        if !sim.bodies().is_empty() {
+            for b in &sim.compute_loads().list {
+                values.extend([b.load.force.x, b.load.force.y, b.load.moment]);
+            }
+        }
+        self.diagnostics.push(sim.time(), values);
+    }
+
+    /// Appends one row of monitors for the current state, if the case has monitors.
+    pub fn monitors(&mut self, sim: &Simulation) {
+        if let Some(t) = &mut self.monitors {
+            t.push(sim.time(), sim.monitor_values());
+        }
+    }
+
+    /// Appends one row of gauge elevations for the current state, if the case has gauges.
+    pub fn gauges(&mut self, sim: &Simulation) {
+        if let Some(t) = &mut self.gauges {
+            t.push(sim.time(), sim.gauge_elevations());
+        }
     }
 
     /// Writes a snapshot of the current state into the series, then flushes the tables.
@@ -219,25 +285,11 @@ impl RunOutput {
         Ok(path)
     }
 
-    /// Rewrites `diagnostics.csv` (and `gauges.csv`) atomically.
+    /// Rewrites `diagnostics.csv`, `monitors.csv` and `gauges.csv` atomically.
     pub fn flush(&self) -> Result<(), OutputError> {
-        let mut text = self.header.clone();
-        text.push('\n');
-        for (_, r) in &self.rows {
-            text.push_str(r);
-            text.push('\n');
-        }
-        let path = self.dir.join(DIAGNOSTICS_FILE);
-        write_atomic(&path, text.as_bytes()).map_err(io_err(&path))?;
-        if let Some((header, rows)) = &self.gauges {
-            let mut text = header.clone();
-            text.push('\n');
-            for (_, r) in rows {
-                text.push_str(r);
-                text.push('\n');
-            }
-            let path = self.dir.join(crate::gauges::GAUGES_FILE);
-            write_atomic(&path, text.as_bytes()).map_err(io_err(&path))?;
+        self.diagnostics.write(&self.dir)?;
+        for t in self.monitors.iter().chain(&self.gauges) {
+            t.write(&self.dir)?;
         }
         Ok(())
     }
@@ -258,7 +310,7 @@ impl RunOutput {
     }
 }
 
-const CHECKPOINT_FORMAT: u32 = 1;
+const CHECKPOINT_FORMAT: u32 = 2;
 
 #[derive(Serialize, Deserialize)]
 struct CheckpointFile {
@@ -297,18 +349,30 @@ pub fn read_checkpoint(dir: &Path, case_json: &str) -> Result<Checkpoint, Output
 }
 
 /// Writes the particles of `sim` as a `.vtu` file: velocity, density, pressure, phase,
-/// kind and id per particle.
+/// kind (0 fluid, 1 boundary), body (its index, -1 for fluid) and id per particle.
 pub fn write_state(path: &Path, sim: &Simulation) -> Result<(), OutputError> {
     let p = &sim.particles;
     let points: Vec<[f64; 3]> = p.pos.iter().map(|&r| to_xyz(r)).collect();
     let vel: Vec<[f64; 3]> = p.vel.iter().map(|&v| to_xyz(v)).collect();
     let kind: Vec<u8> = p.kind.iter().map(|&k| k as u8).collect();
+    let body: Vec<i32> = p
+        .body
+        .iter()
+        .map(|&b| {
+            if b == oilsph_core::particles::NO_BODY {
+                -1
+            } else {
+                b as i32
+            }
+        })
+        .collect();
     let fields = [
         PointField::new("velocity", FieldData::vec3_f64(&vel)),
         PointField::new("density", FieldData::scalar_f64(&p.rho)),
         PointField::new("pressure", FieldData::scalar_f64(&p.press)),
         PointField::new("phase", FieldData::U8(&p.phase)),
         PointField::new("kind", FieldData::U8(&kind)),
+        PointField::new("body", FieldData::I32(&body)),
         PointField::new("id", FieldData::U32(&p.id)),
     ];
     write_vtu(path, &points, &fields)?;

@@ -21,8 +21,11 @@ pub struct ParticleState {
     pub press: Vec<f64>,
     /// Phase indices (into the case's phase list).
     pub phase: Vec<u8>,
-    /// Kinds (`Kind as u8`: 0 fluid, 1 wall, 2 moving, 3 body).
+    /// Kinds (`Kind as u8`: 0 fluid, 1 boundary).
     pub kind: Vec<u8>,
+    /// Body index of every particle, -1 for fluid (0 for every boundary particle of a
+    /// snapshot written without bodies).
+    pub body: Vec<i32>,
 }
 
 impl ParticleState {
@@ -51,6 +54,17 @@ impl ParticleState {
             press: p.press.clone(),
             phase: p.phase.clone(),
             kind: p.kind.iter().map(|&k| k as u8).collect(),
+            body: p
+                .body
+                .iter()
+                .map(|&b| {
+                    if b == oilsph_core::particles::NO_BODY {
+                        -1
+                    } else {
+                        b as i32
+                    }
+                })
+                .collect(),
         }
     }
 }
@@ -116,6 +130,11 @@ pub fn read_vtu(path: &Path, time: f64) -> Result<ParticleState, StateError> {
         }
     };
     let vel = floats("velocity", 3)?;
+    let kind = bytes("kind")?;
+    let body = match array("body") {
+        Ok(IOBuffer::I32(v)) if v.len() == n => v,
+        _ => kind.iter().map(|&k| if k == 0 { -1 } else { 0 }).collect(),
+    };
     Ok(ParticleState {
         time,
         pos: xyz.chunks_exact(3).map(|c| [c[0], c[1]]).collect(),
@@ -123,7 +142,8 @@ pub fn read_vtu(path: &Path, time: f64) -> Result<ParticleState, StateError> {
         rho: floats("density", 1)?,
         press: floats("pressure", 1)?,
         phase: bytes("phase")?,
-        kind: bytes("kind")?,
+        kind,
+        body,
     })
 }
 
@@ -171,8 +191,8 @@ mod tests {
             rho: 1000.0,
             mass: 1.0,
             phase: 0,
-            kind: Kind::Wall,
-            group: 1,
+            kind: Kind::Boundary,
+            body: 1,
         });
         let dir = std::env::temp_dir().join(format!("oilsph-state-{}", std::process::id()));
         std::fs::create_dir_all(&dir).unwrap();

@@ -1306,7 +1306,7 @@ fn valid_minimal_case_loads_and_validates() {
     // sit exactly dx/2 from the walls).
     let kinds = sim.particles.count_kinds();
     assert_eq!(kinds[Kind::Fluid as usize], 200);
-    assert!(kinds[Kind::Wall as usize] > 0, "no wall particles");
+    assert!(kinds[Kind::Boundary as usize] > 0, "no wall particles");
     // Defaults: h from the paper's rule, Wendland kernel, predictor-corrector, cfl 0.2.
     let h_expected = 0.92 * 2f64.sqrt() * 0.05;
     assert!(
@@ -1377,9 +1377,15 @@ line = { from = 1.0, to = 3.0, count = 5 }
         Ok(s) => s,
         Err(e) => panic!("the valid flume failed validation:\n{e}"),
     };
-    let kinds = sim.particles.count_kinds();
-    // Two layers of 17 paddle particles (0 to 0.8 m at 0.05 m).
-    assert_eq!(kinds[Kind::Moving as usize], 34);
+    // Two layers of 17 paddle particles (0 to 0.8 m at 0.05 m), in a body of their own.
+    let paddle = sim.bodies().index("paddle").expect("the paddle body");
+    assert_eq!(sim.bodies().list[paddle].particles, 34);
+    let on_paddle = (0..sim.particles.len())
+        .filter(|&i| {
+            sim.particles.kind[i] == Kind::Boundary && sim.particles.body[i] == paddle as u16
+        })
+        .count();
+    assert_eq!(on_paddle, 34);
     let g = sim.gauges().unwrap();
     // x = 1 and 2 are also on the line: kept once.
     assert_eq!(
@@ -1401,21 +1407,22 @@ fn stream_function_wavemaker_follows_its_goring_paddle() {
         Ok(s) => s,
         Err(e) => panic!("the stream-function flume failed validation:\n{e}"),
     };
-    let summary = sim.flume_summary.join("\n");
+    let summary = sim.summary.join("\n");
     for frag in ["stream-function wave H = 0.1 m", "modes", "stroke"] {
         assert!(summary.contains(frag), "{frag} missing in {summary}");
     }
     // After the ramp the wall moves as the paddle of the same wave does.
     let wave = StreamFunctionWave::new(0.1, 2.0, 0.4, 9.81).unwrap();
     let paddle = StreamFunctionPaddle::new(wave, StreamFunctionPaddle::DEFAULT_STEPS).unwrap();
-    let m = sim.system.motion.as_ref().expect("a wavemaker motion");
+    let wm = sim.case.wavemaker.as_ref().expect("a wavemaker");
+    let m = &wm.motion;
     for t in [1.3, 2.1, 3.7] {
         assert!(
-            (m.displacement(t) - paddle.position(t)).abs() < 1e-12,
+            (m.pose(t).offset.x - paddle.position(t)).abs() < 1e-12,
             "t = {t}"
         );
         assert!(
-            (m.velocity(t) - paddle.velocity(t)).abs() < 1e-12,
+            (m.twist(t).velocity.x - paddle.velocity(t)).abs() < 1e-12,
             "t = {t}"
         );
     }

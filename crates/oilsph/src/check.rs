@@ -18,13 +18,20 @@ pub(crate) fn run(args: &CaseArgs) -> i32 {
     println!("case {} ({}): valid", case.name, case.path.display());
     let kinds = p.count_kinds();
     println!(
-        "particles: {} total; fluid {}, wall {}, moving {}, body {}",
+        "particles: {} total; fluid {}, boundary {}",
         p.len(),
         kinds[0],
         kinds[1],
-        kinds[2],
-        kinds[3]
     );
+    for b in &sim.bodies().list {
+        println!(
+            "body {}: {} particles, {}{}",
+            b.name,
+            b.particles,
+            b.motion.name(),
+            if b.free_slip { ", free-slip" } else { "" }
+        );
+    }
     for (k, ph) in params.phases.iter().enumerate() {
         let n = p
             .phase
@@ -44,11 +51,11 @@ pub(crate) fn run(args: &CaseArgs) -> i32 {
         params.h / params.dx,
         case.spec.time.integrator
     );
-    for line in &sim.flume_summary {
+    for line in &sim.summary {
         println!("{line}");
     }
     let dt = sim.estimate_dt();
-    let end = case.spec.time.end;
+    let end = sim.case.time.end;
     let steps = (end / dt).ceil();
     // Time a few real steps to estimate the run time.
     let probe = 3;

@@ -82,10 +82,4 @@ pub fn load_simulation(
     Ok((case, sim))
 }
 
-/// Peak resident memory of this process in bytes (Linux: VmHWM), if known.
-pub fn peak_memory_bytes() -> Option<u64> {
-    let status = std::fs::read_to_string("/proc/self/status").ok()?;
-    let line = status.lines().find(|l| l.starts_with("VmHWM:"))?;
-    let kb: u64 = line.split_whitespace().nth(1)?.parse().ok()?;
-    Some(kb * 1024)
-}
+pub use oilsph_run::peak_memory_bytes;

@@ -179,7 +179,7 @@ fn still_adami_tank(text: &str) {
     let (mut s, mut n) = (0.0, 0);
     for i in 0..p.len() {
         let (x, y) = (p.pos[i].x, p.pos[i].y);
-        if p.kind[i] == Kind::Wall && (y + 0.5 * dx).abs() < 1e-9 && x > 0.1 && x < 0.5 {
+        if p.kind[i] == Kind::Boundary && (y + 0.5 * dx).abs() < 1e-9 && x > 0.1 && x < 0.5 {
             s += p.press[i];
             n += 1;
         }

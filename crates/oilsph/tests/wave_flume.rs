@@ -4,6 +4,7 @@
 
 mod common;
 use common::{oilsph, scratch};
+use oilsph_core::bodies::Motion;
 use oilsph_core::integrate::Scheme;
 use oilsph_core::particles::Kind;
 use oilsph_core::waves::analysis::zero_up_crossing;
@@ -97,13 +98,24 @@ fn paddle_velocity_is_the_derivative_of_its_position_for_every_integrator() {
         );
         // No ramp, so that the paddle moves from the first step.
         let mut sim = flume(&["resolution.dx=0.05", "wavemaker.ramp=0.0", name.as_str()]);
-        let motion = sim.system.motion.clone().expect("a wavemaker");
-        let (lo, hi) = motion.range(1.0, 10_000);
+        let paddle = sim.bodies().index("paddle").expect("a paddle body");
+        let Motion::Prescribed(motion) = sim.bodies().list[paddle].motion.clone() else {
+            panic!("the paddle does not move");
+        };
+        let displacement = |t: f64| motion.pose(t).offset.x;
+        let velocity = |t: f64| motion.twist(t).velocity.x;
+        let (lo, hi) = (0..=10_000)
+            .map(|k| displacement(k as f64 * 1e-4))
+            .fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), x| {
+                (a.min(x), b.max(x))
+            });
         let half_stroke = 0.5 * (hi - lo);
         let sigma = 2.0 * std::f64::consts::PI; // T = 1 s
                                                 // One paddle particle, followed by id through the reordering.
         let id = (0..sim.particles.len())
-            .find(|&i| sim.particles.kind[i] == Kind::Moving)
+            .find(|&i| {
+                sim.particles.kind[i] == Kind::Boundary && sim.particles.body[i] == paddle as u16
+            })
             .map(|i| sim.particles.id[i])
             .expect("paddle particles");
         let state = |sim: &Simulation| {
@@ -114,7 +126,7 @@ fn paddle_velocity_is_the_derivative_of_its_position_for_every_integrator() {
         let mut last = state(&sim);
         // At t = 0 the velocity is already U(0) = (S/2) σ, not zero.
         assert!(
-            last.2 > 0.01 && last.2 == motion.velocity(0.0),
+            last.2 > 0.01 && last.2 == velocity(0.0),
             "{scheme:?}: {last:?}"
         );
         for _ in 0..40 {
@@ -123,8 +135,8 @@ fn paddle_velocity_is_the_derivative_of_its_position_for_every_integrator() {
             let (t0, x0, u0, _) = last;
             let (t1, x1, u1, home) = now;
             // Position and velocity are those of the motion at the state's time...
-            assert_eq!(x1, home + motion.displacement(t1), "{scheme:?} at t = {t1}");
-            assert_eq!(u1, motion.velocity(t1), "{scheme:?} at t = {t1}");
+            assert_eq!(x1, home + displacement(t1), "{scheme:?} at t = {t1}");
+            assert_eq!(u1, velocity(t1), "{scheme:?} at t = {t1}");
             // ... and the velocity is the derivative of the position through the step:
             // (X1 − X0)/Δt − (U0 + U1)/2 = −Δt² U''(ξ)/12 (trapezoidal rule), with
             // |U''| ≤ (S/2) σ³ for X = (S/2) sin σt.

@@ -89,6 +89,10 @@ pub struct WavemakerSpec {
     /// solitary.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub depth: Option<Real>,
+    /// Regular: phase φ (degrees) of the motion X = (S/2) sin(σt + φ), which the ramp
+    /// brings in smoothly (a phase without a ramp makes the paddle jump at the start).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub phase: Option<Real>,
     /// Full stroke S (m) of a regular motion, instead of `height`.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub stroke: Option<Real>,

@@ -119,7 +119,11 @@ mod tests {
     #[test]
     fn only_fluid_in_the_zone_is_damped() {
         let mut p = Particles::default();
-        for (x, kind) in [(5.0, Kind::Fluid), (13.0, Kind::Fluid), (13.0, Kind::Wall)] {
+        for (x, kind) in [
+            (5.0, Kind::Fluid),
+            (13.0, Kind::Fluid),
+            (13.0, Kind::Boundary),
+        ] {
             p.push(NewParticle {
                 pos: Vector::new(x, 0.1),
                 vel: Vector::new(1.0, -2.0),
@@ -127,7 +131,7 @@ mod tests {
                 mass: 1.0,
                 phase: 0,
                 kind,
-                group: 0,
+                body: 0,
             });
         }
         let z = DampingZone {

@@ -152,7 +152,7 @@ mod tests {
                     mass: 1000.0 * dx * dx,
                     phase: 0,
                     kind: Kind::Fluid,
-                    group: 0,
+                    body: 0,
                 });
             }
         }
@@ -163,8 +163,8 @@ mod tests {
                 rho: 1000.0,
                 mass: 1000.0 * dx * dx,
                 phase: 0,
-                kind: Kind::Wall,
-                group: 0,
+                kind: Kind::Boundary,
+                body: 0,
             });
         }
         p
@@ -206,7 +206,7 @@ mod tests {
             mass: 1000.0 * dx * dx,
             phase: 0,
             kind: Kind::Fluid,
-            group: 0,
+            body: 0,
         });
         let k = WendlandC2::new(1.3011 * dx);
         let y = surface_height(&k, &p, 0.5, 0.25 * dx).unwrap();

@@ -1,66 +1,40 @@
-//! The numerical wave flume: a piston wavemaker ([`motion`]), damping zones
-//! ([`damping`]) and free-surface gauges ([`gauges`]), set up from the `[wavemaker]`,
-//! `[[damping]]` and `[gauges]` sections of a case ([`crate::case::flume`]).
+//! The numerical wave flume: a piston wavemaker, damping zones ([`damping`]) and
+//! free-surface gauges ([`gauges`]), resolved from the `[wavemaker]`, `[[damping]]` and
+//! `[gauges]` sections of a case ([`crate::case::flume`]) into the [`crate::case::Case`].
 //!
 //! A flume is otherwise an ordinary case: the bed, a beach and an end wall are wall
-//! polylines; the paddle is one more wall (usually a vertical segment) whose particles
-//! become [`Kind::Moving`] and follow the wavemaker motion through
-//! [`crate::integrate::RateSystem::constrain`], which every integrator calls after each
-//! update of the state with the time of that state.
+//! polylines; the paddle is one more wall (usually a vertical segment), a body whose
+//! prescribed motion is a translation by the wavemaker signal X(t) ([`crate::bodies`]).
+//! The integrator moves it through [`crate::integrate::RateSystem::constrain`] after each
+//! update of the state, with the time of that state.
 
 pub mod damping;
 pub mod gauges;
-pub mod motion;
 
 pub use damping::DampingZone;
 pub use gauges::{gauge_name, surface_height, GaugeTable, Gauges};
-pub use motion::PistonMotion;
 
+use crate::bodies::{Path, Prescribed};
 use crate::case::flume::{defaults, TableInterpolationSpec, WaveKind, WavemakerSpec};
-use crate::case::{CaseSpec, WallSpec};
+use crate::case::resolve::Wavemaker;
+use crate::case::{Case, CaseError, CaseSpec, WallSpec};
 use crate::math::{vector, Real, Vector};
-use crate::particles::{Kind, Particles};
-use crate::setup::CaseError;
+use crate::physics::SphParams;
 use crate::waves::{
     CnoidalPaddle, CnoidalWave, LinearWave, Paddle, RegularPaddle, SolitaryPaddle,
     StreamFunctionPaddle, StreamFunctionWave, TableInterpolation, TablePaddle, WaveError,
 };
 
-/// The flume parts of a simulation, validated.
-#[derive(Clone, Debug, Default, PartialEq)]
-pub struct Flume {
-    /// The wavemaker, if any.
-    pub motion: Option<PistonMotion>,
-    /// Damping zones.
-    pub damping: Vec<DampingZone>,
-    /// Gauges, if any.
-    pub gauges: Option<Gauges>,
-    /// One line per part, for `oilsph check`.
-    pub summary: Vec<String>,
-}
-
 fn finite_positive(x: Real) -> bool {
     x.is_finite() && x > 0.0
 }
 
-/// Validates the flume sections of `case` and sets them up on the particles `p` built by
-/// [`crate::setup::build`] (spacing `dx`, domain `lo`–`hi`): the paddle wall's particles
-/// become [`Kind::Moving`] and are put at their t = 0 state. Returns the flume and warnings.
-pub fn build(
+/// The damping zones of `case`, validated; one summary line each.
+pub fn damping_zones(
     case: &CaseSpec,
-    p: &mut Particles,
-    dx: Real,
-    lo: Vector,
-    hi: Vector,
-) -> Result<(Flume, Vec<String>), CaseError> {
-    let mut flume = Flume::default();
-    let mut warnings = Vec::new();
-    if let Some(w) = &case.wavemaker {
-        let (motion, line) = wavemaker(case, w, p, lo, hi, &mut warnings)?;
-        motion.apply(0.0, p);
-        flume.motion = Some(motion);
-        flume.summary.push(line);
-    }
+    summary: &mut Vec<String>,
+) -> Result<Vec<DampingZone>, CaseError> {
+    let mut out = Vec::new();
     for (k, d) in case.damping.iter().enumerate() {
         let f = |n: &str| format!("damping[{k}].{n}");
         for (name, v) in [("from", d.from), ("to", d.to)] {
@@ -86,32 +60,17 @@ pub fn build(
                 format!("use {} (the default)", defaults::DAMPING_STRENGTH),
             ));
         }
-        flume.damping.push(DampingZone {
+        out.push(DampingZone {
             from: d.from,
             to: d.to,
             strength: d.strength,
         });
-        flume.summary.push(format!(
+        summary.push(format!(
             "damping[{k}]: x from {} to {} m (full beyond), strength {} 1/s",
             d.from, d.to, d.strength
         ));
     }
-    if let Some(g) = &case.gauges {
-        let gauges = gauges_of(g, p, dx, lo, hi, &mut warnings)?;
-        flume.summary.push(format!(
-            "gauges: {} from x = {} to {} m, still level y = {} m, every {}",
-            gauges.x.len(),
-            gauges.x.iter().copied().fold(Real::INFINITY, Real::min),
-            gauges.x.iter().copied().fold(Real::NEG_INFINITY, Real::max),
-            gauges.still_level,
-            match gauges.interval {
-                Some(iv) => format!("{iv} s"),
-                None => "diagnostics interval".into(),
-            }
-        ));
-        flume.gauges = Some(gauges);
-    }
-    Ok((flume, warnings))
+    Ok(out)
 }
 
 fn wave_error(e: WaveError, kind: WaveKind) -> CaseError {
@@ -166,14 +125,14 @@ fn wave_error(e: WaveError, kind: WaveKind) -> CaseError {
     }
 }
 
-fn wavemaker(
-    case: &CaseSpec,
+/// The wavemaker of `case`, validated: the paddle's motion, with its ramp and start.
+pub fn wavemaker(
+    resolved: &Case,
     w: &WavemakerSpec,
-    p: &mut Particles,
-    lo: Vector,
-    hi: Vector,
+    params: &SphParams,
     warnings: &mut Vec<String>,
-) -> Result<(PistonMotion, String), CaseError> {
+) -> Result<Wavemaker, CaseError> {
+    let case = &resolved.spec;
     let kind = w.wave;
     let name = kind.name();
     if w.wall >= case.walls.len() {
@@ -189,7 +148,7 @@ fn wavemaker(
     }
     // Keys each motion uses; the others must be absent.
     let used: &[&str] = match kind {
-        WaveKind::Regular => &["height", "period", "depth", "stroke"],
+        WaveKind::Regular => &["height", "period", "depth", "stroke", "phase"],
         WaveKind::Cnoidal | WaveKind::StreamFunction => &["height", "period", "depth"],
         WaveKind::Solitary => &["height", "depth"],
         WaveKind::Table => &["table", "samples"],
@@ -199,6 +158,7 @@ fn wavemaker(
         ("period", w.period.is_some()),
         ("depth", w.depth.is_some()),
         ("stroke", w.stroke.is_some()),
+        ("phase", w.phase.is_some()),
         ("table", w.table.is_some()),
         ("samples", w.samples.is_some()),
     ];
@@ -234,9 +194,9 @@ fn wavemaker(
             "give the still-water depth at the paddle in m",
         )
     };
-    let gy = -case.physics.gravity[1];
+    let gy = -params.gravity.y;
     let g = || -> Result<Real, CaseError> {
-        if gy > 0.0 && gy.is_finite() {
+        if gy > 0.0 && gy.is_finite() && params.gravity.x == 0.0 {
             Ok(gy)
         } else {
             Err(CaseError::new(
@@ -308,6 +268,20 @@ fn wavemaker(
                     };
                     (m, what)
                 }
+            };
+            let phase = w.phase.unwrap_or(0.0);
+            if !phase.is_finite() {
+                return Err(CaseError::new(
+                    "wavemaker.phase",
+                    format!("must be a finite angle in degrees, got {phase}"),
+                    "give the phase of the paddle's sine in degrees, e.g. 90",
+                ));
+            }
+            let paddle = paddle.with_phase(phase.to_radians());
+            let what = if phase != 0.0 {
+                format!("{what}, phase {phase} deg")
+            } else {
+                what
             };
             (Paddle::from(paddle), Some(period), what)
         }
@@ -447,14 +421,6 @@ fn wavemaker(
             "use direction = [1.0, 0.0] for a paddle at the left end",
         ));
     }
-    let group = w.wall as u16;
-    let mut n = 0usize;
-    for i in 0..p.len() {
-        if p.kind[i] == Kind::Wall && p.group[i] == group {
-            p.kind[i] = Kind::Moving;
-            n += 1;
-        }
-    }
     // A vertical paddle off the lattice lines x = i dx leaves a gap of more than dx between
     // the water and the paddle particles, and a spurious jet rises along the paddle.
     for c in &case.walls[w.wall].points {
@@ -470,43 +436,53 @@ fn wavemaker(
             break;
         }
     }
-    let motion = PistonMotion::new(paddle, w.start, dir, group);
-    // The paddle must stay in the domain over the whole run.
-    let (xmin, xmax) = motion.range(case.time.end.max(0.0), 20_000);
-    let e = motion.direction();
-    for i in 0..p.len() {
-        if p.kind[i] != Kind::Moving || p.group[i] != group {
-            continue;
-        }
-        for x in [xmin, xmax] {
-            let q = p.home[i] + e * x;
-            if q.cmplt(lo).any() || q.cmpgt(hi).any() {
-                return Err(CaseError::new(
-                    "wavemaker",
-                    format!(
-                        "the paddle (walls[{}]) moves between X = {xmin:.4} and {xmax:.4} m, which takes its particle at {} to {q}, outside the domain {lo} to {hi}",
-                        w.wall, p.home[i]
-                    ),
-                    "enlarge domain.min/domain.max, or move the paddle away from the domain edge",
-                ));
-            }
-        }
-    }
-    let line = format!(
-        "wavemaker on walls[{}] ({n} particles), direction {}: {what}; ramp {ramp} s from t = {} s; X between {xmin:.4} and {xmax:.4} m",
+    let motion = Prescribed {
+        path: Path::Translation {
+            signal: paddle,
+            direction: dir.normalize(),
+        },
+        start: w.start,
+    };
+    let wall = &case.walls[w.wall];
+    let pts: Vec<Vector> = wall.points.iter().map(|c| vector(*c)).collect();
+    let e = dir.normalize();
+    let (xmin, xmax) = sweep_range(&motion, e, case.time.end.max(0.0));
+    let paddle_x = pts.iter().map(|p| p.x).fold(Real::INFINITY, Real::min);
+    let summary = format!(
+        "wavemaker on walls[{}], direction {}: {what}; ramp {ramp} s from t = {} s; X between {xmin:.4} and {xmax:.4} m",
         w.wall, e, w.start
     );
-    Ok((motion, line))
+    Ok(Wavemaker {
+        wall: w.wall,
+        motion,
+        wave: kind,
+        height: w.height,
+        period,
+        depth: w.depth,
+        ramp,
+        t_full: w.start + ramp,
+        paddle_x,
+        summary,
+    })
 }
 
-fn gauges_of(
+/// Smallest and largest displacement (m) of `motion` along `e` over [0, `t_end`] s.
+pub fn sweep_range(motion: &Prescribed, e: Vector, t_end: Real) -> (Real, Real) {
+    let n = 20_000;
+    (0..=n)
+        .map(|k| motion.pose(t_end * k as Real / n as Real).offset.dot(e))
+        .fold((Real::INFINITY, Real::NEG_INFINITY), |(lo, hi), x| {
+            (lo.min(x), hi.max(x))
+        })
+}
+
+/// The gauges of `case`, validated; one summary line.
+pub fn gauges(
     g: &crate::case::GaugesSpec,
-    p: &Particles,
-    dx: Real,
-    lo: Vector,
-    hi: Vector,
-    warnings: &mut Vec<String>,
+    case: &Case,
+    summary: &mut Vec<String>,
 ) -> Result<Gauges, CaseError> {
+    let (dx, lo, hi) = (case.dx, case.domain_min, case.domain_max);
     if let Some(l) = &g.line {
         for (name, v) in [("from", l.from), ("to", l.to)] {
             if !v.is_finite() {
@@ -558,32 +534,7 @@ fn gauges_of(
             x.push(xk);
         }
     }
-    let top = (0..p.len())
-        .filter(|&i| p.kind[i] == Kind::Fluid)
-        .map(|i| p.pos[i].y)
-        .fold(Real::NEG_INFINITY, Real::max)
-        + 0.5 * dx;
-    let still_level = match g.still_level {
-        Some(y) => {
-            if !(y.is_finite() && y >= lo.y && y <= hi.y) {
-                return Err(CaseError::new(
-                    "gauges.still_level",
-                    format!(
-                        "must be a height inside the domain ({} to {} m), got {y}",
-                        lo.y, hi.y
-                    ),
-                    "give the y of the still-water surface in m",
-                ));
-            }
-            if (y - top).abs() > 0.25 * dx {
-                warnings.push(format!(
-                    "gauges.still_level = {y} m, but the water at t = 0 reaches y = {top:.4} m (the lattice rows (j + 1/2) dx end there); use a dx that divides the depth, or still_level = {top:.4}"
-                ));
-            }
-            y
-        }
-        None => top,
-    };
+    let still_level = case.still_level;
     if let Some(iv) = g.interval {
         if !finite_positive(iv) {
             return Err(CaseError::new(
@@ -593,13 +544,25 @@ fn gauges_of(
             ));
         }
     }
-    Ok(Gauges {
+    let gauges = Gauges {
         x,
         names,
         still_level,
         interval: g.interval,
         dy: defaults::GAUGE_STEP * dx,
-    })
+    };
+    summary.push(format!(
+        "gauges: {} from x = {} to {} m, still level y = {} m, every {}",
+        gauges.x.len(),
+        gauges.x.iter().copied().fold(Real::INFINITY, Real::min),
+        gauges.x.iter().copied().fold(Real::NEG_INFINITY, Real::max),
+        gauges.still_level,
+        match gauges.interval {
+            Some(iv) => format!("{iv} s"),
+            None => "diagnostics interval".into(),
+        }
+    ));
+    Ok(gauges)
 }
 
 /// Elevation y (m) of the bed under `x` (m): the highest point at `x` of the walls of
@@ -619,7 +582,7 @@ pub fn bed_elevation(
             continue;
         }
         let pts: Vec<Vector> = w.points.iter().map(|c| vector(*c)).collect();
-        for (a, b) in crate::setup::geometry::segments(&pts, w.closed) {
+        for (a, b) in crate::geometry::segments(&pts, w.closed) {
             let (x0, x1) = (a.x.min(b.x), a.x.max(b.x));
             if a.x == b.x || x < x0 || x > x1 {
                 continue;
@@ -641,6 +604,7 @@ mod tests {
 
     fn wall(points: &[[Real; 2]]) -> WallSpec {
         WallSpec {
+            name: None,
             points: points.to_vec(),
             closed: false,
             layers: 1,
@@ -652,13 +616,13 @@ mod tests {
 
     #[test]
     fn a_1_in_35_beach_discretises_evenly() {
-        use crate::setup::geometry::{discretise_polyline, distance_to_segment, offset_polyline};
+        use crate::geometry::{discretise_polyline, distance_to_segment, offset_polyline};
         // The Ting & Kirby bed: flat, a 2 m ramp of 0.02 m, then 1:35.
         let bed: Vec<Vector> = [[-5.3, 0.0], [-2.0, 0.0], [0.0, 0.02], [15.4, 0.46]]
             .iter()
             .map(|c| vector(*c))
             .collect();
-        let segs = crate::setup::geometry::segments(&bed, false);
+        let segs = crate::geometry::segments(&bed, false);
         for dx in [0.05, 0.016, 0.0125] {
             for layer in 0..3 {
                 let depth = (layer as Real + 0.5) * dx;

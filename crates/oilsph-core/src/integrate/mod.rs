@@ -185,7 +185,7 @@ pub(crate) mod oscillator {
             mass: 1.0,
             phase: 0,
             kind: Kind::Fluid,
-            group: 0,
+            body: 0,
         });
         p
     }

@@ -133,7 +133,7 @@ mod tests {
                     mass: 1000.0 * dx * dx,
                     phase: 0,
                     kind: Kind::Fluid,
-                    group: 0,
+                    body: 0,
                 });
             }
         }

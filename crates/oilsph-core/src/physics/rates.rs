@@ -8,7 +8,14 @@
 //! with the continuity equation in the mass or the volume form ([`continuity`]), the
 //! interface pressure term R_ij between phases ([`interface_pressure`]) and the surface
 //! tension a_s ([`surface_tension`]), whose colour normals come from a pass before this one.
-//! Walls marked free-slip are left out of the viscous terms.
+//! Walls marked free-slip are left out of the viscous terms. Fluid pairs hidden from each
+//! other by a thin plate of a body are skipped, and the fluid sees a thin plate's particle
+//! with the pressure of its own side (Adami walls; see [`crate::bodies`]).
+//!
+//! Boundary particles evolve their density by the continuity equation over their fluid
+//! neighbours (dynamic boundaries) and, when loads are asked for, gather the acceleration
+//! that the same pair terms give them, which [`crate::bodies::Bodies::gather_loads`] sums
+//! into each body's force and moment.
 //!
 //! Each particle i gathers over its own neighbours and writes only its own outputs, so the
 //! result does not depend on the number of threads: sums run in the same (sorted) order
@@ -20,10 +27,11 @@ use super::{
     pressure_gradient, BoundaryModel, ContinuityForm, DiffusionModel, LaminarModel, SphParams,
     SurfaceTensionModel,
 };
+use crate::bodies::ThinPlate;
 use crate::kernel::Kernel;
 use crate::math::{Real, Tensor, Vector};
 use crate::neighbours::CellGrid;
-use crate::particles::{Kind, Particles};
+use crate::particles::{Kind, Particles, NO_THIN};
 use rayon::prelude::*;
 
 /// Time derivatives of the evolved quantities.
@@ -87,6 +95,24 @@ pub struct PrePass<'a> {
     /// Renormalised density gradients ([`density_diffusion::renormalised_gradients`]), with
     /// [`DiffusionModel::Antuono`].
     pub grad_rho: &'a [Vector],
+    /// For every particle, the thin plate within one support of it ([`NO_THIN`] for none,
+    /// and for boundary particles); empty when no body has a thin plate.
+    pub near_thin: &'a [u16],
+    /// The thin plates of the bodies.
+    pub thin: &'a [ThinPlate],
+    /// Adami walls with thin plates: (P, ρ) of every particle from the side opposite its
+    /// plate's normal; empty otherwise.
+    pub back: &'a [(Real, Real)],
+    /// Whether boundary particles gather the fluid's force on them (into `Rates::acc`).
+    pub boundary_loads: bool,
+}
+
+/// True when the thin plate `a` or `b` (indices into `thin`, [`NO_THIN`] for none) hides
+/// the points `ri` and `rj` from each other.
+#[inline(always)]
+fn hidden(thin: &[ThinPlate], a: u16, b: u16, ri: Vector, rj: Vector) -> bool {
+    (a != NO_THIN && thin[a as usize].hides(ri, rj))
+        || (b != NO_THIN && b != a && thin[b as usize].hides(ri, rj))
 }
 
 /// Evaluates all rates for particles sorted by `grid`. `p.press` must be current, and
@@ -110,7 +136,7 @@ pub fn compute<K: Kernel>(
             let (a, d, info) = if p.kind[i] == Kind::Fluid {
                 fluid_particle(kernel, params, grid, p, pre, i)
             } else {
-                boundary_particle(kernel, params, grid, p, i)
+                boundary_particle(kernel, params, grid, p, pre, i)
             };
             *acc = a;
             *drho = d;
@@ -132,6 +158,10 @@ fn fluid_particle<K: Kernel>(
         normals,
         unit,
         grad_rho,
+        near_thin,
+        thin,
+        back,
+        ..
     } = pre;
     let h = params.h;
     let eta2 = params.eta2();
@@ -154,6 +184,12 @@ fn fluid_particle<K: Kernel>(
     let grad_i = if antuono { grad_rho[i] } else { Vector::ZERO };
     let volume_form = params.continuity == ContinuityForm::Volume;
     let interfaces = !params.pairs.is_empty();
+    let hide_i = if near_thin.is_empty() {
+        NO_THIN
+    } else {
+        near_thin[i]
+    };
+    let sided = !back.is_empty();
 
     // Surface tension: this particle's normal, unit normal and Π_i/ρ_i².
     let eps = st::epsilon(h);
@@ -188,16 +224,26 @@ fn fluid_particle<K: Kernel>(
             if r2 >= supp2 || j == i {
                 continue;
             }
+            let fluid_j = p.kind[j] == Kind::Fluid;
+            if hide_i != NO_THIN && fluid_j && hidden(thin, hide_i, near_thin[j], ri, p.pos[j]) {
+                continue;
+            }
             let r = r2.sqrt();
             let f = kernel.f(r);
             let dv = vi - p.vel[j];
             let vdotr = dv.dot(dr);
             let m_j = p.mass[j];
-            let rho_j = p.rho[j];
+            // A thin plate's particle seen from its back: that side's pressure.
+            let (press_j, rho_j) =
+                if sided && !fluid_j && p.thin[j] != NO_THIN && !thin[p.thin[j] as usize].front(ri)
+                {
+                    back[j]
+                } else {
+                    (p.press[j], p.rho[j])
+                };
             let inv_rho_j = 1.0 / rho_j;
             let phase_j = p.phase[j];
             let pj = &params.phases[phase_j as usize];
-            let fluid_j = p.kind[j] == Kind::Fluid;
 
             drho += if volume_form {
                 continuity::pair(m_j * rho_i * inv_rho_j, vdotr, f)
@@ -205,13 +251,12 @@ fn fluid_particle<K: Kernel>(
                 continuity::pair(m_j, vdotr, f)
             };
 
-            let mut scalar = pressure_gradient::pair_scalar(p_i, p.press[j], inv_rho_i, inv_rho_j);
+            let mut scalar = pressure_gradient::pair_scalar(p_i, press_j, inv_rho_i, inv_rho_j);
             if interfaces && fluid_j && phase_j != phase_i {
                 let coef = params.pair(phase_i, phase_j).interface_coef;
-                scalar +=
-                    interface_pressure::pair_scalar(coef, p_i, p.press[j], inv_rho_i, inv_rho_j);
+                scalar += interface_pressure::pair_scalar(coef, p_i, press_j, inv_rho_i, inv_rho_j);
             }
-            let viscous = fluid_j || !params.is_free_slip(p.group[j]);
+            let viscous = fluid_j || !params.is_free_slip(p.body[j]);
             if alpha > 0.0 && viscous {
                 scalar += artificial_viscosity::pair_scalar(
                     alpha,
@@ -298,15 +343,22 @@ fn fluid_particle<K: Kernel>(
 /// fluid's density, so with pressure-matched phases (the same B) a wall pushes back on oil
 /// and water alike. With [`BoundaryModel::Adami`] the walls' density is set from the fluid
 /// before this stage ([`super::wall_extrapolation`]) and not evolved: the rate is zero.
+///
+/// With `pre.boundary_loads`, also the acceleration that the fluid gives the particle by
+/// the pressure and viscous pair terms, the mirror of what the particle gives the fluid in
+/// [`fluid_particle`] (gravity left out): the body loads.
 #[inline(always)]
 fn boundary_particle<K: Kernel>(
     kernel: &K,
     params: &SphParams,
     grid: &CellGrid,
     p: &Particles,
+    pre: PrePass<'_>,
     i: usize,
 ) -> (Vector, Real, RateInfo) {
-    if params.boundary == BoundaryModel::Adami {
+    let adami = params.boundary == BoundaryModel::Adami;
+    let loads = pre.boundary_loads;
+    if adami && !loads {
         return (Vector::ZERO, 0.0, RateInfo::default());
     }
     let supp2 = kernel.support() * kernel.support();
@@ -314,7 +366,17 @@ fn boundary_particle<K: Kernel>(
     let vi = p.vel[i];
     let volume_form = params.continuity == ContinuityForm::Volume;
     let rho_i = p.rho[i];
+    let plate = if !pre.back.is_empty() && p.thin[i] != NO_THIN {
+        Some(&pre.thin[p.thin[i] as usize])
+    } else {
+        None
+    };
+    let h = params.h;
+    let eta2 = params.eta2();
+    let ph = &params.phases[p.phase[i] as usize];
+    let viscous = !params.is_free_slip(p.body[i]);
     let mut drho = 0.0;
+    let mut acc = Vector::ZERO;
     for range in grid.neighbour_ranges(i) {
         for j in range {
             if p.kind[j] != Kind::Fluid {
@@ -326,15 +388,59 @@ fn boundary_particle<K: Kernel>(
                 continue;
             }
             let f = kernel.f(r2.sqrt());
-            let m = if volume_form {
-                p.mass[j] * rho_i / p.rho[j]
-            } else {
-                p.mass[j]
-            };
-            drho += continuity::pair(m, (vi - p.vel[j]).dot(dr), f);
+            let dv = vi - p.vel[j];
+            let vdotr = dv.dot(dr);
+            if !adami {
+                let m = if volume_form {
+                    p.mass[j] * rho_i / p.rho[j]
+                } else {
+                    p.mass[j]
+                };
+                drho += continuity::pair(m, vdotr, f);
+            }
+            if loads {
+                let (press_i, rho_i) = match plate {
+                    Some(pl) if !pl.front(p.pos[j]) => pre.back[i],
+                    _ => (p.press[i], rho_i),
+                };
+                let m_j = p.mass[j];
+                let rho_j = p.rho[j];
+                let (inv_rho_i, inv_rho_j) = (1.0 / rho_i, 1.0 / rho_j);
+                let pj = &params.phases[p.phase[j] as usize];
+                let mut scalar =
+                    pressure_gradient::pair_scalar(press_i, p.press[j], inv_rho_i, inv_rho_j);
+                if viscous {
+                    if params.alpha > 0.0 {
+                        scalar += artificial_viscosity::pair_scalar(
+                            params.alpha,
+                            h,
+                            vdotr,
+                            r2,
+                            eta2,
+                            0.5 * (ph.c0 + pj.c0),
+                            0.5 * (rho_i + rho_j),
+                        );
+                    }
+                    match params.laminar {
+                        LaminarModel::None => {}
+                        LaminarModel::Morris => {
+                            let s = laminar_viscosity::morris_scalar(
+                                m_j, ph.mu, pj.mu, inv_rho_i, inv_rho_j, r2, f, eta2,
+                            );
+                            acc += dv * s;
+                        }
+                        LaminarModel::Cleary => {
+                            scalar += laminar_viscosity::cleary_scalar(
+                                ph.mu, pj.mu, inv_rho_i, inv_rho_j, vdotr, r2, eta2,
+                            );
+                        }
+                    }
+                }
+                acc -= dr * (m_j * scalar * f);
+            }
         }
     }
-    (Vector::ZERO, drho, RateInfo::default())
+    (acc, drho, RateInfo::default())
 }
 
 #[cfg(test)]
@@ -369,7 +475,7 @@ mod tests {
                     mass: if phase == 1 { 0.08 } else { 0.1 },
                     phase,
                     kind: Kind::Fluid,
-                    group: 0,
+                    body: 0,
                 });
             }
         }
@@ -475,7 +581,7 @@ mod tests {
                 PrePass {
                     normals: &normals,
                     unit: &unit,
-                    grad_rho: &[],
+                    ..Default::default()
                 },
                 &mut out,
             );
@@ -520,7 +626,7 @@ mod tests {
                             mass: rho0 * dx * dx,
                             phase: 0,
                             kind: Kind::Fluid,
-                            group: 0,
+                            body: 0,
                         });
                     }
                 }
@@ -577,7 +683,7 @@ mod tests {
                     mass: 0.1,
                     phase: 0,
                     kind: Kind::Fluid,
-                    group: 0,
+                    body: 0,
                 });
             }
         }
@@ -609,7 +715,7 @@ mod tests {
                 mass: 0.1,
                 phase: 0,
                 kind: Kind::Fluid,
-                group: 0,
+                body: 0,
             });
         }
         let prm = params(LaminarModel::None, 0.0);

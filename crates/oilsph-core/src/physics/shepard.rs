@@ -72,7 +72,7 @@ mod tests {
                     mass: rho(phase) * dx * dx,
                     phase,
                     kind: Kind::Fluid,
-                    group: 0,
+                    body: 0,
                 });
             }
         }

@@ -227,7 +227,7 @@ mod tests {
                     mass: rho * dx * dx,
                     phase,
                     kind: Kind::Fluid,
-                    group: 0,
+                    body: 0,
                 });
             }
         }

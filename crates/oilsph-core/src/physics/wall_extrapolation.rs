@@ -28,54 +28,67 @@
 //! - The viscous terms see the wall's prescribed velocity, as with dynamic boundaries
 //!   (Adami's no-slip velocity 2 v_w − ṽ_f is not used).
 //!
+//! - A thin plate (a boom's skirt, wet on both sides) has one pressure per side: each of
+//!   its particles sums the fluid on the side of the plate's normal and, apart, the fluid
+//!   on the other side, and the fluid on each side sees its own side's value (see
+//!   [`crate::bodies`]). One sum over both sides would give a skirt holding oil back the
+//!   mean of the two pressures, and no normal.
+//!
 //! The wall particles' density is then not evolved by the continuity equation.
 
+use crate::bodies::ThinPlate;
 use crate::kernel::Kernel;
 use crate::math::{Real, Vector};
 use crate::neighbours::CellGrid;
-use crate::particles::{Kind, Particles};
+use crate::particles::{Kind, Particles, NO_THIN};
 use crate::physics::SphParams;
 use rayon::prelude::*;
 
 /// Sets P and ρ of every boundary particle from its fluid neighbours by Adami's equation.
-/// `accel(i)` is the acceleration (m/s²) of boundary particle i. Particles must be sorted by
-/// `grid`, and the fluid pressures current. `buf` is scratch storage.
+/// `accel(i)` is the acceleration (m/s²) of boundary particle i. A particle of a thin plate
+/// (`Particles::thin`, an index into `thin`) takes one value from the fluid on each side:
+/// P and ρ from the side of the plate's normal, and `back[i]` = (P, ρ) from the other side
+/// (`back` is left empty when there is no thin plate). Particles must be sorted by `grid`,
+/// and the fluid pressures current. `buf` is scratch storage.
+#[allow(clippy::too_many_arguments)]
 pub fn apply<K: Kernel>(
     kernel: &K,
     params: &SphParams,
     grid: &CellGrid,
     p: &mut Particles,
     accel: impl Fn(usize, &Particles) -> Vector + Sync,
-    buf: &mut Vec<Real>,
+    thin: &[ThinPlate],
+    buf: &mut Vec<[Real; 2]>,
+    back: &mut Vec<(Real, Real)>,
 ) {
     let p_b = params.background_pressure;
     let supp2 = kernel.support() * kernel.support();
     let pr: &Particles = p;
-    buf.clear();
-    buf.par_extend((0..pr.len()).into_par_iter().with_min_len(256).map(|i| {
-        if pr.kind[i] == Kind::Fluid {
-            return pr.press[i];
-        }
+    // Adami's sum over the fluid neighbours j of wall particle i that `keep(j)` admits,
+    // with the wall normal n_w (into the fluid); P_b where there is none.
+    let extrapolate = |i: usize, keep: &dyn Fn(usize) -> bool, n_w: Option<Vector>| -> Real {
         let rw = pr.pos[i];
         let vw = pr.vel[i];
         let body = params.gravity - accel(i, pr);
-        // The wall normal into the fluid, from the fluid neighbours' positions.
-        let mut towards = Vector::ZERO;
-        for range in grid.neighbour_ranges(i) {
-            for j in range {
-                let r_fw = pr.pos[j] - rw;
-                let r2 = r_fw.length_squared();
-                if pr.kind[j] == Kind::Fluid && r2 < supp2 {
-                    towards += r_fw * kernel.w(r2.sqrt());
+        let n_w = n_w.unwrap_or_else(|| {
+            // The wall normal into the fluid, from the fluid neighbours' positions.
+            let mut towards = Vector::ZERO;
+            for range in grid.neighbour_ranges(i) {
+                for j in range {
+                    let r_fw = pr.pos[j] - rw;
+                    let r2 = r_fw.length_squared();
+                    if pr.kind[j] == Kind::Fluid && r2 < supp2 && keep(j) {
+                        towards += r_fw * kernel.w(r2.sqrt());
+                    }
                 }
             }
-        }
-        let n_w = towards.normalize_or_zero();
+            towards.normalize_or_zero()
+        });
         let mut num = 0.0;
         let mut den = 0.0;
         for range in grid.neighbour_ranges(i) {
             for j in range {
-                if pr.kind[j] != Kind::Fluid {
+                if pr.kind[j] != Kind::Fluid || !keep(j) {
                     continue;
                 }
                 let r_wf = rw - pr.pos[j];
@@ -96,6 +109,24 @@ pub fn apply<K: Kernel>(
         } else {
             p_b
         }
+    };
+    buf.clear();
+    buf.par_extend((0..pr.len()).into_par_iter().with_min_len(256).map(|i| {
+        if pr.kind[i] == Kind::Fluid {
+            return [pr.press[i], pr.press[i]];
+        }
+        match pr.thin[i] {
+            NO_THIN => {
+                let v = extrapolate(i, &|_| true, None);
+                [v, v]
+            }
+            k => {
+                let plate = &thin[k as usize];
+                let front = extrapolate(i, &|j| plate.front(pr.pos[j]), Some(plate.normal));
+                let rear = extrapolate(i, &|j| !plate.front(pr.pos[j]), Some(-plate.normal));
+                [front, rear]
+            }
+        }
     }));
     let phases = &params.phases;
     let Particles {
@@ -112,12 +143,21 @@ pub fn apply<K: Kernel>(
         .zip(phase.par_iter())
         .zip(buf.par_iter())
         .with_min_len(1024)
-        .for_each(|((((pw, rw), k), &ph), &new)| {
+        .for_each(|((((pw, rw), k), &ph), new)| {
             if k.is_boundary() {
-                *pw = new;
-                *rw = phases[ph as usize].eos.density(new - p_b);
+                *pw = new[0];
+                *rw = phases[ph as usize].eos.density(new[0] - p_b);
             }
         });
+    back.clear();
+    if !thin.is_empty() {
+        back.par_extend(
+            buf.par_iter()
+                .zip(phase.par_iter())
+                .with_min_len(1024)
+                .map(|(new, &ph)| (new[1], phases[ph as usize].eos.density(new[1] - p_b))),
+        );
+    }
 }
 
 #[cfg(test)]
@@ -173,14 +213,14 @@ mod tests {
                 mass: RHO0 * DX * DX,
                 phase: 0,
                 kind,
-                group: 0,
+                body: 0,
             });
         };
         for i in -4..nx as i32 {
             for j in -4..ny as i32 + 15 {
                 let (x, y) = ((i as Real + 0.5) * DX, (j as Real + 0.5) * DX);
                 if i < 0 || j < 0 {
-                    push(x, y, Kind::Wall);
+                    push(x, y, Kind::Boundary);
                 } else if j < ny as i32 {
                     push(x, y, Kind::Fluid);
                 }
@@ -198,8 +238,8 @@ mod tests {
         let mut grid = CellGrid::new(Vector::new(-0.1, -0.1), Vector::new(0.5, 0.5), k.support());
         let perm = grid.sort(&p.pos);
         p.reorder(perm, &mut ParticleScratch::default());
-        let mut buf = Vec::new();
-        apply(&k, prm, &grid, p, |_, _| a, &mut buf);
+        let (mut buf, mut back) = (Vec::new(), Vec::new());
+        apply(&k, prm, &grid, p, |_, _| a, &[], &mut buf, &mut back);
     }
 
     /// Under a still column the bed takes the hydrostatic pressure of its own depth (the
@@ -213,7 +253,7 @@ mod tests {
         let mut checked = 0;
         for i in 0..p.len() {
             let (x, y) = (p.pos[i].x, p.pos[i].y);
-            if p.kind[i] == Kind::Wall && y < 0.0 && (0.05..0.15).contains(&x) && y > -0.02 {
+            if p.kind[i] == Kind::Boundary && y < 0.0 && (0.05..0.15).contains(&x) && y > -0.02 {
                 let exact = RHO0 * 9.81 * (top - y);
                 let rel = (p.press[i] - exact).abs() / exact;
                 assert!(
@@ -243,7 +283,7 @@ mod tests {
         let mut checked = 0;
         for i in 0..p0.len() {
             let (x, y) = (p0.pos[i].x, p0.pos[i].y);
-            if p0.kind[i] == Kind::Wall && x < 0.0 && x > -0.02 && (0.1..0.2).contains(&y) {
+            if p0.kind[i] == Kind::Boundary && x < 0.0 && x > -0.02 && (0.1..0.2).contains(&y) {
                 // same sorted order: same positions
                 assert_eq!(p0.pos[i], p1.pos[i]);
                 // r_wf · (−a e_x) > 0 for the side wall: about ρ a (|x| + a bit more)
@@ -255,10 +295,10 @@ mod tests {
                 );
                 checked += 1;
             }
-            if p0.kind[i] == Kind::Wall {
+            if p0.kind[i] == Kind::Boundary {
                 assert!(p0.press[i] >= 0.0 && p0.rho[i] >= RHO0 - 1e-12);
             }
-            if p0.kind[i] == Kind::Wall && x < -0.03 && y > 0.35 {
+            if p0.kind[i] == Kind::Boundary && x < -0.03 && y > 0.35 {
                 assert_eq!(p0.press[i], 0.0, "a wall far from the fluid keeps P_b");
             }
         }
@@ -276,7 +316,7 @@ mod tests {
             let (mut s, mut n) = (0.0, 0);
             for i in 0..p.len() {
                 let (x, y) = (p.pos[i].x, p.pos[i].y);
-                if p.kind[i] == Kind::Wall
+                if p.kind[i] == Kind::Boundary
                     && (y + 0.5 * DX).abs() < 1e-9
                     && (0.05..0.15).contains(&x)
                 {

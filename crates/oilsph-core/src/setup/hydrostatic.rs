@@ -2,31 +2,36 @@
 //!
 //! P(y) = ∫_y^{top} ρ0(y') |g| dy' summed down each lattice column of fluid (so an oil layer
 //! over water is handled), and ρ = ρ0 (1 + P/B)^{1/γ} from the Tait equation of each
-//! particle's phase. A fluid particle carries the column above it plus half its own cell;
-//! a wall particle takes the pressure of the nearest fluid column within 2h, extended
-//! below the column's lowest cell with the density of its lowest fluid. Assumes gravity
-//! along −y; with another direction the particles start at ρ0.
+//! particle's phase. A fluid particle carries the column above it plus half its own cell.
+//! Where a solid body interrupts the column the missing cells count with the density of
+//! the fluid below them, and where a body covers the column's top (the water under a
+//! boom's float or skirt) the column starts from the still-water level, so the fluid
+//! under and around a body starts at the pressure of its depth. A boundary particle
+//! takes the pressure of its nearest fluid particle f within reach, P_f + ρ0_f |g| (y_f −
+//! y), at least 0 (a wall above the water line starts at ρ0). Assumes gravity along −y;
+//! with another direction the particles start at ρ0.
 //!
 //! P pressure (Pa), ρ0 reference density (kg/m³), g gravity (m/s²), y height (m).
 
+use crate::case::Case;
 use crate::math::{Real, Vector};
 use crate::particles::Particles;
-use crate::physics::SphParams;
-use std::collections::BTreeMap;
+use std::collections::{BTreeMap, HashMap};
 
-/// Sets hydrostatic densities of the first `n_fluid` (fluid) particles and of the walls.
-/// Returns a warning if the gravity direction prevents it.
-pub fn initialise(p: &mut Particles, params: &SphParams, n_fluid: usize) -> Option<String> {
+/// Sets hydrostatic densities of the first `n_fluid` (fluid) particles and of the
+/// boundary particles after them. Returns a warning if the gravity direction prevents it.
+pub fn initialise(p: &mut Particles, case: &Case, n_fluid: usize) -> Option<String> {
+    let params = &case.params;
     let g = params.gravity;
     if g == Vector::ZERO {
         return None;
     }
-    if g.x != 0.0 || g.y > 0.0 {
+    let Some(g) = case.g_down() else {
         return Some("hydrostatic start skipped: gravity is not along -y".into());
-    }
-    let g = -g.y;
+    };
     let dx = params.dx;
-    // Columns of fluid particles: (y, ρ0), sorted top to bottom.
+    let covered = |q: Vector| case.solids.iter().any(|s| s.solid.distance(q) < 0.5 * dx);
+    // Columns of fluid particles: (y, ρ0, index), sorted top to bottom.
     let mut columns: BTreeMap<i64, Vec<(Real, Real, usize)>> = BTreeMap::new();
     for i in 0..n_fluid {
         let ix = (p.pos[i].x / dx).floor() as i64;
@@ -35,39 +40,62 @@ pub fn initialise(p: &mut Particles, params: &SphParams, n_fluid: usize) -> Opti
     }
     for col in columns.values_mut() {
         col.sort_by(|a, b| b.0.total_cmp(&a.0));
-        let mut above = 0.0;
-        for &(_, rho0, i) in col.iter() {
+        let (y_top, rho_top, _) = col[0];
+        let top = y_top + 0.5 * dx;
+        let mut above = if top < case.still_level - 0.5 * dx
+            && covered(Vector::new(p.pos[col[0].2].x, y_top + dx))
+        {
+            rho_top * (case.still_level - top)
+        } else {
+            0.0
+        };
+        let mut y_prev = y_top + dx;
+        for &(y, rho0, i) in col.iter() {
+            // A gap of whole cells between this particle and the one above: a body.
+            let gap = ((y_prev - y) / dx - 1.0).round().max(0.0);
+            above += gap * rho0 * dx;
             let pr = g * (above + 0.5 * rho0 * dx);
             above += rho0 * dx;
             let eos = &params.phases[p.phase[i] as usize].eos;
             p.rho[i] = eos.density(pr);
+            y_prev = y;
         }
     }
-    let reach = (2.0 * params.h / dx).ceil() as i64 + 1;
+    // Boundary particles: from the nearest fluid particle within reach.
+    let layers = case.walls.iter().map(|w| w.layers).max().unwrap_or(1) as Real;
+    let reach = (layers + 1.0) * dx + case.support();
+    let cell = |q: Vector| ((q.x / dx).floor() as i64, (q.y / dx).floor() as i64);
+    let mut grid: HashMap<(i64, i64), Vec<usize>> = HashMap::new();
+    for i in 0..n_fluid {
+        grid.entry(cell(p.pos[i])).or_default().push(i);
+    }
+    let rings = (reach / dx).ceil() as i64;
     for i in n_fluid..p.len() {
         let pos = p.pos[i];
-        let ix = (pos.x / dx).floor() as i64;
-        let mut best: Option<&Vec<(Real, Real, usize)>> = None;
-        for d in 0..=reach {
-            if let Some(c) = columns.get(&(ix - d)).or_else(|| columns.get(&(ix + d))) {
-                best = Some(c);
-                break;
+        let (cx, cy) = cell(pos);
+        let mut best: Option<(Real, usize)> = None;
+        for ox in -rings..=rings {
+            for oy in -rings..=rings {
+                let Some(list) = grid.get(&(cx + ox, cy + oy)) else {
+                    continue;
+                };
+                for &j in list {
+                    let d2 = p.pos[j].distance_squared(pos);
+                    // Ties go to the lower index, so the result does not depend on the
+                    // order the cells are visited in.
+                    if best.is_none_or(|(b, k)| d2 < b || (d2 == b && j < k)) {
+                        best = Some((d2, j));
+                    }
+                }
             }
         }
-        let Some(col) = best else { continue };
-        let mut mass_above = 0.0;
-        let mut lowest: Option<(Real, Real)> = None;
-        for &(y, rho0, _) in col {
-            if y > pos.y {
-                mass_above += rho0 * dx;
-                lowest = Some((y, rho0));
-            }
-        }
-        let Some((y_low, rho_low)) = lowest else {
+        let Some((d2, j)) = best else { continue };
+        if d2 > reach * reach {
             continue;
-        };
-        let extra = ((y_low - 0.5 * dx) - pos.y).max(0.0) * rho_low;
-        let pr = g * (mass_above + extra);
+        }
+        let rho_f0 = params.phases[p.phase[j] as usize].eos.rho0;
+        let p_f = params.phases[p.phase[j] as usize].eos.pressure(p.rho[j]);
+        let pr = (p_f + rho_f0 * g * (p.pos[j].y - pos.y)).max(0.0);
         let eos = &params.phases[p.phase[i] as usize].eos;
         p.rho[i] = eos.density(pr).max(eos.rho0);
     }

@@ -206,13 +206,15 @@ fn check_steps(steps: usize) -> Result<(), WaveError> {
     Ok(())
 }
 
-/// Regular (sinusoidal) piston motion X = (S/2) sin σt.
+/// Regular (sinusoidal) piston motion X = (S/2) sin(σt + φ).
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct RegularPaddle {
     /// Full stroke S (m); the paddle moves between −S/2 and +S/2.
     pub stroke: f64,
     /// Angular frequency σ = 2π/T (rad s⁻¹).
     pub omega: f64,
+    /// Phase φ (rad).
+    pub phase: f64,
 }
 
 impl RegularPaddle {
@@ -233,7 +235,13 @@ impl RegularPaddle {
         Ok(Self {
             stroke,
             omega: 2.0 * PI / period,
+            phase: 0.0,
         })
+    }
+
+    /// The same motion with phase φ (rad).
+    pub fn with_phase(self, phase: f64) -> Self {
+        Self { phase, ..self }
     }
 
     /// Motion generating a linear wave of height H (m) and period T (s) in
@@ -256,10 +264,10 @@ impl RegularPaddle {
 
 impl PaddleMotion for RegularPaddle {
     fn position(&self, t: f64) -> f64 {
-        0.5 * self.stroke * (self.omega * t).sin()
+        0.5 * self.stroke * (self.omega * t + self.phase).sin()
     }
     fn velocity(&self, t: f64) -> f64 {
-        0.5 * self.stroke * self.omega * (self.omega * t).cos()
+        0.5 * self.stroke * self.omega * (self.omega * t + self.phase).cos()
     }
 }
 

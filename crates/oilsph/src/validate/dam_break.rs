@@ -199,6 +199,7 @@ mod tests {
             press: vec![0.0; points.len()],
             phase: vec![0; points.len()],
             kind: points.iter().map(|p| p.1).collect(),
+            body: points.iter().map(|p| p.1 as i32 - 1).collect(),
             time: 0.0,
         }
     }

@@ -412,7 +412,14 @@ pub fn run_shipped(
     // Validate before running so that a bad case is reported as bad input.
     case.simulation().map_err(|e| InputError(e.to_string()))?;
     let out_dir = ctx.out_dir.join(sub_dir);
-    let summary = run_case::execute(&case, &out_dir, false, ctx.progress)
+    let mut bar = run_case::Bar::new(ctx.progress);
+    let opts = run_case::RunOptions {
+        resume: false,
+        interrupt: Some(run_case::interrupt_flag()),
+        progress: Some(&mut bar),
+        echo: ctx.progress,
+    };
+    let summary = run_case::execute(&case, &out_dir, opts)
         .with_context(|| format!("running {stem} into {}", out_dir.display()))?;
     let info = RunInfo {
         case: stem.to_string(),
@@ -450,7 +457,7 @@ pub fn diagnostics_of(run: &ShippedRun) -> String {
 
 /// The particles at the end of `run` (from its checkpoint, written at the end time).
 pub fn final_state(run: &ShippedRun) -> anyhow::Result<ParticleState> {
-    let key = run_case::checkpoint_key(&run.case.spec)?;
+    let key = oilsph_run::checkpoint_key(&run.case.spec)?;
     let cp = read_checkpoint(&run.out_dir, &key)?;
     Ok(ParticleState::from_particles(&cp.particles, cp.time))
 }

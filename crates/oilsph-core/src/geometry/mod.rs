@@ -1,5 +1,10 @@
-//! Plane geometry for case setup: lattice filling, point-in-shape tests, distances and
-//! offset polylines. All lengths in m.
+//! Plane geometry: point-in-shape tests, distances, offset polylines, segment
+//! intersections ([`self`]) and solid shapes with their signed distance and boundary
+//! particles ([`solid`]). All lengths in m.
+
+pub mod solid;
+
+pub use solid::Solid;
 
 use crate::math::{Real, Vector};
 
@@ -31,6 +36,52 @@ pub fn point_in_polygon(p: Vector, poly: &[Vector]) -> bool {
         j = i;
     }
     inside
+}
+
+/// Twice the signed area of the polygon `poly` (m²): positive when its vertices run
+/// counter-clockwise (the shoelace formula).
+pub fn signed_area2(poly: &[Vector]) -> Real {
+    let n = poly.len();
+    (0..n).map(|i| poly[i].perp_dot(poly[(i + 1) % n])).sum()
+}
+
+/// True when the open segments [`a`, `b`] and [`c`, `d`] cross or touch (collinear
+/// overlaps included).
+pub fn segments_intersect(a: Vector, b: Vector, c: Vector, d: Vector) -> bool {
+    let o = |p: Vector, q: Vector, r: Vector| (q - p).perp_dot(r - p);
+    let on = |p: Vector, q: Vector, r: Vector| {
+        r.x >= p.x.min(q.x) && r.x <= p.x.max(q.x) && r.y >= p.y.min(q.y) && r.y <= p.y.max(q.y)
+    };
+    let (d1, d2, d3, d4) = (o(c, d, a), o(c, d, b), o(a, b, c), o(a, b, d));
+    if ((d1 > 0.0 && d2 < 0.0) || (d1 < 0.0 && d2 > 0.0))
+        && ((d3 > 0.0 && d4 < 0.0) || (d3 < 0.0 && d4 > 0.0))
+    {
+        return true;
+    }
+    (d1 == 0.0 && on(c, d, a))
+        || (d2 == 0.0 && on(c, d, b))
+        || (d3 == 0.0 && on(a, b, c))
+        || (d4 == 0.0 && on(a, b, d))
+}
+
+/// The first pair of edges (indices of their first vertices) of the closed polygon `poly`
+/// that cross, if any: `None` for a simple polygon. Adjacent edges share a vertex and are
+/// not counted. O(n²), for case set-up.
+pub fn self_intersection(poly: &[Vector]) -> Option<(usize, usize)> {
+    let n = poly.len();
+    for i in 0..n {
+        let (a, b) = (poly[i], poly[(i + 1) % n]);
+        for j in i + 2..n {
+            if i == 0 && j == n - 1 {
+                continue;
+            }
+            let (c, d) = (poly[j], poly[(j + 1) % n]);
+            if segments_intersect(a, b, c, d) {
+                return Some((i, j));
+            }
+        }
+    }
+    None
 }
 
 /// Left normal of the direction `d` (unit).
@@ -146,6 +197,25 @@ mod tests {
         assert!((d - 2.0).abs() < 1e-15);
         let d = distance_to_segment(Vector::new(2.0, 0.0), sq[0], sq[1]);
         assert!((d - 1.0).abs() < 1e-15);
+    }
+
+    #[test]
+    fn area_and_self_intersection() {
+        let sq = [
+            Vector::new(0.0, 0.0),
+            Vector::new(2.0, 0.0),
+            Vector::new(2.0, 1.0),
+            Vector::new(0.0, 1.0),
+        ];
+        assert_eq!(signed_area2(&sq), 4.0);
+        let rev: Vec<Vector> = sq.iter().rev().copied().collect();
+        assert_eq!(signed_area2(&rev), -4.0);
+        assert_eq!(self_intersection(&sq), None);
+        // A bow tie: edges 0 and 2 cross.
+        let bow = [sq[0], sq[2], sq[1], sq[3]];
+        assert_eq!(self_intersection(&bow), Some((0, 2)));
+        assert!(segments_intersect(sq[0], sq[2], sq[1], sq[3]));
+        assert!(!segments_intersect(sq[0], sq[1], sq[3], sq[2]));
     }
 
     #[test]

@@ -1,0 +1,368 @@
+//! Bodies: walls, the paddle and booms are one concept.
+//!
+//! A body owns boundary particles (those whose `body` is its index in the table), a
+//! reference point, a [`Motion`] and a [`Load`]. Its particles' positions and velocities
+//! follow the motion ([`Bodies::apply`], called by the integrator after every update of the
+//! state, with the time of that state); their pressure comes from the boundary model
+//! (dynamic boundary particles or Adami walls). A fixed wall is a body that never moves.
+//!
+//! **Loads.** The force and moment that the fluid exerts on body k are the sums over its
+//! particles b of the pair forces of their fluid neighbours j, the same pair terms that
+//! push the fluid (pressure and, unless the body is free-slip, viscosity):
+//!
+//! F_k = Σ_{b∈k} m_b a_b,  a_b = −Σ_j m_j [(P_b + P_j)/(ρ_b ρ_j) + Π_bj] ∇_b W_bj [+ laminar],
+//! M_k = Σ_{b∈k} (r_b − c_k) × m_b a_b,
+//!
+//! so that F_k is exactly minus the force the body exerts on the fluid (Newton's third law
+//! holds pair by pair). c_k is the body's current reference point; F in N/m and M in N·m/m
+//! in 2D (per unit width), gravity on the body not included. The sums run sequentially in
+//! storage order, so they do not depend on the thread count.
+//!
+//! **Thin parts.** A plate thinner than twice the kernel support (a boom's skirt) has fluid
+//! on both sides within one support of each other and of its particles. Each thin part is
+//! kept as its mid-line: fluid pairs whose line crosses it do not interact (the plate hides
+//! them from each other), and with Adami walls each of its particles takes one pressure
+//! from the fluid on each side, which the fluid on that side then sees.
+//!
+//! The body state (pose and rates of its reference point) is stored with the body, so that
+//! bodies moved by the fluid can be advanced by the integrator and held in checkpoints.
+
+pub mod motion;
+
+pub use motion::{AccelField, Motion, Path, Pose, Prescribed, Twist};
+
+use crate::math::{Real, Vector};
+use crate::particles::{Kind, Particles, NO_THIN};
+use rayon::prelude::*;
+use serde::{Deserialize, Serialize};
+
+/// What kind of geometry a body was built from (for summaries and drawings).
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum BodyKind {
+    /// A wall polyline with layers of particles on one side.
+    Wall,
+    /// A solid shape filled with particles to the kernel support, wet on every side.
+    Solid,
+}
+
+/// The pose and rates of a body's reference point.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Serialize, Deserialize)]
+pub struct BodyState {
+    /// Position of the reference point (m).
+    pub position: Vector,
+    /// Angle from the rest pose (rad, counter-clockwise).
+    pub angle: Real,
+    /// Velocity of the reference point (m/s).
+    pub velocity: Vector,
+    /// Angular velocity (rad/s).
+    pub omega: Real,
+}
+
+/// The force and moment of the fluid on a body.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Serialize, Deserialize)]
+pub struct Load {
+    /// Force (N; N/m in 2D).
+    pub force: Vector,
+    /// Moment about the reference point, counter-clockwise positive (N·m; N·m/m in 2D).
+    pub moment: Real,
+}
+
+/// One body.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Body {
+    /// Name, unique in the case; the prefix of its columns in `diagnostics.csv`.
+    pub name: String,
+    /// Wall polyline or solid.
+    pub kind: BodyKind,
+    /// How it moves.
+    pub motion: Motion,
+    /// The reference point at rest (m): the origin of the moment.
+    pub reference: Vector,
+    /// Pose and rates now.
+    pub state: BodyState,
+    /// The fluid's load, as last computed.
+    pub load: Load,
+    /// Left out of the viscous terms.
+    pub free_slip: bool,
+    /// Number of boundary particles.
+    pub particles: usize,
+    /// Outlines at rest for drawing (m): closed polygons of a solid, the polyline of a wall.
+    pub outlines: Vec<Vec<Vector>>,
+}
+
+/// A thin plate of a body: its mid-line at rest and now, and the unit normal now (the
+/// mid-line's left normal, the side whose pressure is the particle's `press`).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct ThinPlate {
+    /// The body it belongs to.
+    pub body: u16,
+    /// Thickness (m).
+    pub thickness: Real,
+    /// Mid-line ends at rest (m).
+    pub rest: (Vector, Vector),
+    /// Mid-line ends now (m).
+    pub a: Vector,
+    /// See `a`.
+    pub b: Vector,
+    /// Unit normal now (left of a → b).
+    pub normal: Vector,
+}
+
+impl ThinPlate {
+    /// Which side of the plate `r` (m) is on: true for the normal's side.
+    #[inline]
+    pub fn front(&self, r: Vector) -> bool {
+        (r - self.a).dot(self.normal) >= 0.0
+    }
+
+    /// True when the segment from `p` to `q` crosses the mid-line.
+    #[inline]
+    pub fn hides(&self, p: Vector, q: Vector) -> bool {
+        crate::geometry::segments_intersect(p, q, self.a, self.b)
+    }
+
+    /// Distance (m) from `r` to the mid-line.
+    #[inline]
+    pub fn distance(&self, r: Vector) -> Real {
+        crate::geometry::distance_to_segment(r, self.a, self.b)
+    }
+}
+
+/// All bodies of a simulation, and their thin plates.
+#[derive(Clone, Debug, Default, PartialEq)]
+pub struct Bodies {
+    /// The bodies, in the order of their index (`Particles::body`): walls first, in the
+    /// case's order, then the solids.
+    pub list: Vec<Body>,
+    /// The thin plates of every body (`Particles::thin` indexes this table).
+    pub thin: Vec<ThinPlate>,
+}
+
+impl Bodies {
+    /// Number of bodies.
+    pub fn len(&self) -> usize {
+        self.list.len()
+    }
+
+    /// True when there is no body.
+    pub fn is_empty(&self) -> bool {
+        self.list.is_empty()
+    }
+
+    /// The index of the body called `name`.
+    pub fn index(&self, name: &str) -> Option<usize> {
+        self.list.iter().position(|b| b.name == name)
+    }
+
+    /// Whether body `k` is free-slip.
+    #[inline(always)]
+    pub fn is_free_slip(&self, k: u16) -> bool {
+        self.list.get(k as usize).is_some_and(|b| b.free_slip)
+    }
+
+    /// True when some body moves.
+    pub fn any_moving(&self) -> bool {
+        self.list.iter().any(|b| !b.motion.is_fixed())
+    }
+
+    /// Puts every moving body and its particles where its motion has it at time `t` (s):
+    /// positions from the rest positions (`home`), velocities from the twist, the body
+    /// state and the thin plates' current mid-lines.
+    pub fn apply(&mut self, t: Real, p: &mut Particles) {
+        if !self.any_moving() {
+            return;
+        }
+        let rigid: Vec<Option<(Pose, Twist)>> = self
+            .list
+            .iter()
+            .map(|b| match &b.motion {
+                Motion::Fixed => None,
+                Motion::Prescribed(m) => Some((m.pose(t), m.twist(t))),
+            })
+            .collect();
+        for (b, r) in self.list.iter_mut().zip(&rigid) {
+            if let Some((pose, tw)) = r {
+                let c = pose.apply(b.reference);
+                b.state = BodyState {
+                    position: c,
+                    angle: pose.angle,
+                    velocity: tw.velocity + (c - (pose.pivot + pose.offset)).perp() * tw.omega,
+                    omega: tw.omega,
+                };
+            }
+        }
+        for plate in &mut self.thin {
+            let pose = self.list[plate.body as usize].motion.pose(t);
+            plate.a = pose.apply(plate.rest.0);
+            plate.b = pose.apply(plate.rest.1);
+            plate.normal = (plate.b - plate.a).normalize_or_zero().perp();
+        }
+        let Particles {
+            pos,
+            vel,
+            kind,
+            body,
+            home,
+            ..
+        } = p;
+        pos.par_iter_mut()
+            .zip(vel.par_iter_mut())
+            .zip(kind.par_iter())
+            .zip(body.par_iter())
+            .zip(home.par_iter())
+            .with_min_len(1024)
+            .for_each(|((((r, v), &k), &b), &r0)| {
+                if k != Kind::Boundary {
+                    return;
+                }
+                if let Some(Some((pose, tw))) = rigid.get(b as usize) {
+                    *r = pose.apply(r0);
+                    *v = tw.velocity + (*r - (pose.pivot + pose.offset)).perp() * tw.omega;
+                }
+            });
+    }
+
+    /// The acceleration field of every body at time `t` (s), by index (`None` for a fixed
+    /// body), for the wall pressure of Adami walls.
+    pub fn accelerations(&self, t: Real) -> Vec<Option<AccelField>> {
+        self.list
+            .iter()
+            .map(|b| match &b.motion {
+                Motion::Fixed => None,
+                Motion::Prescribed(m) => Some(m.acceleration(t)),
+            })
+            .collect()
+    }
+
+    /// Sums the loads of every body from `acc`, the acceleration (m/s²) that the fluid
+    /// gives each boundary particle of `p` (gravity excluded), in storage order.
+    pub fn gather_loads(&mut self, p: &Particles, acc: &[Vector]) {
+        for b in &mut self.list {
+            b.load = Load::default();
+        }
+        for i in 0..p.len() {
+            if p.kind[i] != Kind::Boundary {
+                continue;
+            }
+            let Some(b) = self.list.get_mut(p.body[i] as usize) else {
+                continue;
+            };
+            let f = acc[i] * p.mass[i];
+            b.load.force += f;
+            b.load.moment += (p.pos[i] - b.state.position).perp_dot(f);
+        }
+    }
+
+    /// The states of every body, in index order (for checkpoints).
+    pub fn states(&self) -> Vec<BodyState> {
+        self.list.iter().map(|b| b.state).collect()
+    }
+
+    /// Restores the states of a checkpoint; `Err` with a message if the count differs.
+    pub fn restore_states(&mut self, states: &[BodyState]) -> Result<(), String> {
+        if states.len() != self.list.len() {
+            return Err(format!(
+                "the checkpoint holds {} bodies, the case {}",
+                states.len(),
+                self.list.len()
+            ));
+        }
+        for (b, s) in self.list.iter_mut().zip(states) {
+            b.state = *s;
+        }
+        Ok(())
+    }
+
+    /// The thin plate of particle `i`, if it is in one.
+    #[inline(always)]
+    pub fn thin_of(&self, p: &Particles, i: usize) -> Option<&ThinPlate> {
+        let k = p.thin[i];
+        if k == NO_THIN {
+            None
+        } else {
+            self.thin.get(k as usize)
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::particles::NewParticle;
+    use crate::waves::{Paddle, RegularPaddle};
+
+    fn body(name: &str, motion: Motion) -> Body {
+        Body {
+            name: name.into(),
+            kind: BodyKind::Solid,
+            motion,
+            reference: Vector::new(1.0, 0.0),
+            state: BodyState {
+                position: Vector::new(1.0, 0.0),
+                ..Default::default()
+            },
+            load: Load::default(),
+            free_slip: false,
+            particles: 2,
+            outlines: Vec::new(),
+        }
+    }
+
+    fn particles() -> Particles {
+        let mut p = Particles::default();
+        for (x, kind, b) in [
+            (0.5, Kind::Boundary, 0u16),
+            (1.5, Kind::Boundary, 0),
+            (0.5, Kind::Boundary, 1),
+            (1.5, Kind::Fluid, crate::particles::NO_BODY),
+        ] {
+            p.push(NewParticle {
+                pos: Vector::new(x, 0.0),
+                vel: Vector::ZERO,
+                rho: 1000.0,
+                mass: 2.0,
+                phase: 0,
+                kind,
+                body: b,
+            });
+        }
+        p
+    }
+
+    #[test]
+    fn only_moving_bodies_move_and_loads_sum_per_body() {
+        let paddle = Paddle::from(RegularPaddle::from_stroke(0.2, 2.0).unwrap());
+        let moving = Motion::Prescribed(Box::new(Prescribed {
+            path: Path::Translation {
+                signal: paddle,
+                direction: Vector::X,
+            },
+            start: 0.0,
+        }));
+        let mut bodies = Bodies {
+            list: vec![body("boom", moving), body("wall", Motion::Fixed)],
+            thin: Vec::new(),
+        };
+        let mut p = particles();
+        bodies.apply(0.5, &mut p);
+        let x = 0.1;
+        assert!((p.pos[0].x - 0.6).abs() < 1e-15 && (p.pos[1].x - 1.6).abs() < 1e-15);
+        assert_eq!(p.pos[2].x, 0.5);
+        assert_eq!(p.pos[3].x, 1.5);
+        assert!((bodies.list[0].state.position.x - (1.0 + x)).abs() < 1e-15);
+        assert!(p.vel[0].x.abs() < 1e-12, "at the crest the paddle rests");
+        // Loads: a unit x acceleration on body 0's particles, a y one on body 1's.
+        let acc = [
+            Vector::new(1.0, 0.0),
+            Vector::new(0.0, 1.0),
+            Vector::new(0.0, 3.0),
+            Vector::new(9.0, 9.0),
+        ];
+        bodies.gather_loads(&p, &acc);
+        assert_eq!(bodies.list[0].load.force, Vector::new(2.0, 2.0));
+        // Moment about (1.1, 0): the particle at x = 1.6 pushed up by 2 N.
+        assert!((bodies.list[0].load.moment - 0.5 * 2.0).abs() < 1e-12);
+        assert_eq!(bodies.list[1].load.force, Vector::new(0.0, 6.0));
+    }
+}

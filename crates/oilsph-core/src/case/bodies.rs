@@ -1,0 +1,189 @@
+//! The `[[bodies]]` section of a case: solid bodies (a disc, a rectangle, a plate, a
+//! polygon, a boom), each with a motion (see `docs/case-format.md`). Validation and the
+//! models themselves are in [`crate::case::resolve`] and [`crate::bodies`].
+
+use super::WallSlip;
+use crate::math::{Coords, Real};
+use serde::{Deserialize, Serialize};
+
+/// Every default of the body sections, in one place.
+pub mod defaults {
+    use super::*;
+
+    /// The skirt's angle from the downward vertical (degrees).
+    pub const SKIRT_ANGLE: Real = 0.0;
+    /// Start-up ramp of a tow (s).
+    pub const TOW_RAMP: Real = 0.0;
+
+    pub(super) fn skirt_angle() -> Real {
+        SKIRT_ANGLE
+    }
+}
+
+/// The shape of a body.
+#[derive(Clone, Copy, Debug, Serialize, Deserialize, PartialEq, Eq)]
+#[serde(rename_all = "snake_case")]
+pub enum BodyShapeKind {
+    /// A disc: `center`, `radius`.
+    Circle,
+    /// An axis-aligned rectangle: `min`, `max`.
+    Rectangle,
+    /// A plate around a mid-line: `from`, `to`, `thickness`.
+    Plate,
+    /// A simple polygon: `points`.
+    Polygon,
+    /// A boom: a float (a disc of `float_radius` centred at `position`) and a skirt (a plate
+    /// of `skirt_length` below the float and `skirt_thickness`) hanging at `skirt_angle`
+    /// degrees from the downward vertical.
+    Boom,
+}
+
+impl BodyShapeKind {
+    /// The name used in case files.
+    pub fn name(self) -> &'static str {
+        match self {
+            BodyShapeKind::Circle => "circle",
+            BodyShapeKind::Rectangle => "rectangle",
+            BodyShapeKind::Plate => "plate",
+            BodyShapeKind::Polygon => "polygon",
+            BodyShapeKind::Boom => "boom",
+        }
+    }
+
+    /// The geometric keys this shape needs (all of them, except a boom's optional y of
+    /// `position` and `skirt_angle`).
+    pub fn keys(self) -> &'static [&'static str] {
+        match self {
+            BodyShapeKind::Circle => &["center", "radius"],
+            BodyShapeKind::Rectangle => &["min", "max"],
+            BodyShapeKind::Plate => &["from", "to", "thickness"],
+            BodyShapeKind::Polygon => &["points"],
+            BodyShapeKind::Boom => &[
+                "position",
+                "float_radius",
+                "skirt_length",
+                "skirt_thickness",
+            ],
+        }
+    }
+}
+
+/// Which motion a body follows.
+#[derive(Clone, Copy, Debug, Default, Serialize, Deserialize, PartialEq, Eq)]
+#[serde(rename_all = "snake_case")]
+pub enum MotionKind {
+    /// It stays where it is built.
+    #[default]
+    Fixed,
+    /// A constant velocity after a start-up ramp: `velocity`, `ramp`, `start`.
+    Tow,
+    /// A rotation about `pivot` by an angle signal in degrees: a sine (`amplitude`,
+    /// `period`) or a table (`table` or `samples` of (t, angle)), with `ramp` and `start`.
+    Rotation,
+}
+
+impl MotionKind {
+    /// The name used in case files.
+    pub fn name(self) -> &'static str {
+        match self {
+            MotionKind::Fixed => "fixed",
+            MotionKind::Tow => "tow",
+            MotionKind::Rotation => "rotation",
+        }
+    }
+}
+
+/// The motion of a body; which keys are needed depends on `kind`, the others must be absent.
+#[derive(Clone, Debug, Default, Serialize, Deserialize, PartialEq)]
+#[serde(deny_unknown_fields)]
+pub struct MotionSpec {
+    /// The motion.
+    #[serde(default)]
+    pub kind: MotionKind,
+    /// Tow: velocity (m/s).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub velocity: Option<Coords>,
+    /// Rotation: the fixed point it turns about (m).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub pivot: Option<Coords>,
+    /// Rotation: amplitude of a sine (degrees).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub amplitude: Option<Real>,
+    /// Rotation: period of a sine (s).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub period: Option<Real>,
+    /// Rotation: file of (t, angle in degrees) rows, relative to the case file (read by
+    /// `oilsph-io` into `samples`).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub table: Option<String>,
+    /// Rotation: (t, angle) samples (s, degrees); the angle is taken relative to the first.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub samples: Option<Vec<[Real; 2]>>,
+    /// Start-up ramp (s): of the speed for a tow, of the angle for a rotation.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub ramp: Option<Real>,
+    /// Time (s) at which the motion starts; the body rests before.
+    #[serde(default)]
+    pub start: Real,
+}
+
+/// A solid body. Which geometric keys are needed depends on `shape`; the others must be
+/// absent.
+#[derive(Clone, Debug, Serialize, Deserialize, PartialEq)]
+#[serde(deny_unknown_fields)]
+pub struct BodySpec {
+    /// Name, unique among the bodies and walls: letters, digits, `_` and `-`.
+    pub name: String,
+    /// Shape.
+    pub shape: BodyShapeKind,
+    /// Circle: centre (m).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub center: Option<Coords>,
+    /// Circle: radius (m).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub radius: Option<Real>,
+    /// Rectangle: lower corner (m).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub min: Option<Coords>,
+    /// Rectangle: upper corner (m).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub max: Option<Coords>,
+    /// Plate: one end of the mid-line (m).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub from: Option<Coords>,
+    /// Plate: the other end of the mid-line (m).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub to: Option<Coords>,
+    /// Plate: thickness (m).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub thickness: Option<Real>,
+    /// Polygon: vertices (m), in either order.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub points: Option<Vec<Coords>>,
+    /// Boom: the float's centre, `[x, y]` or `[x]` for a float centred on the still-water
+    /// level (m).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub position: Option<Vec<Real>>,
+    /// Boom: radius of the float (m).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub float_radius: Option<Real>,
+    /// Boom: length of the skirt below the float (m).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub skirt_length: Option<Real>,
+    /// Boom: thickness of the skirt (m).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub skirt_thickness: Option<Real>,
+    /// Boom: angle of the skirt from the downward vertical (degrees), positive
+    /// counter-clockwise: the tip towards +x.
+    #[serde(default = "defaults::skirt_angle")]
+    pub skirt_angle: Real,
+    /// The motion (default fixed).
+    #[serde(default)]
+    pub motion: MotionSpec,
+    /// Phase whose equation of state the body's particles use (default: the first).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub phase: Option<String>,
+    /// Tangential condition, as for walls.
+    #[serde(default)]
+    pub slip: WallSlip,
+}

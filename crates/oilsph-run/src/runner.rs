@@ -1,0 +1,329 @@
+//! One run: the time loop with its outputs, interruption and resume.
+//!
+//! Outputs are observers on a schedule of simulated time: snapshots (with a checkpoint),
+//! `diagnostics.csv` rows (with the bodies' loads), `monitors.csv` and `gauges.csv` rows,
+//! each at its interval from the resolved [`oilsph_core::Case`], and all of them at the
+//! end. A run that goes unstable keeps its outputs and writes the failing state as
+//! `unstable_last.vtu`; an interrupted run writes a snapshot and a checkpoint from which
+//! `resume` continues bit for bit.
+
+use anyhow::Context as _;
+use oilsph_core::particles::Kind;
+use oilsph_core::Simulation;
+use oilsph_io::atomic::write_atomic;
+use oilsph_io::case_file::LoadedCase;
+use oilsph_io::output::{read_checkpoint, RunOutput};
+use serde_json::json;
+use std::path::{Path, PathBuf};
+use std::sync::atomic::{AtomicBool, Ordering};
+use std::time::Instant;
+
+/// How a run ended.
+#[derive(Clone, Debug, PartialEq)]
+pub enum Status {
+    /// Reached the end time.
+    Completed,
+    /// Stopped as unstable, with the message.
+    Unstable(String),
+    /// Interrupted; a checkpoint was written.
+    Interrupted,
+}
+
+impl Status {
+    /// The word written into `run.json`: `completed`, `unstable` or `interrupted`.
+    pub fn word(&self) -> &'static str {
+        match self {
+            Status::Completed => "completed",
+            Status::Unstable(_) => "unstable",
+            Status::Interrupted => "interrupted",
+        }
+    }
+}
+
+/// Summary of a run.
+#[derive(Clone, Debug)]
+pub struct RunSummary {
+    /// How it ended.
+    pub status: Status,
+    /// Steps taken in this invocation.
+    pub steps: u64,
+    /// Simulated time reached (s).
+    pub time: f64,
+    /// Wall time (s).
+    pub wall: f64,
+    /// Particles.
+    pub particles: usize,
+    /// Snapshots in the series.
+    pub snapshots: usize,
+    /// The failing state of an unstable run.
+    pub unstable_state: Option<PathBuf>,
+}
+
+/// Where a run reports its progress.
+pub trait Progress {
+    /// The run starts (or resumes) at `t0` towards `end` (s).
+    fn start(&mut self, _t0: f64, _end: f64) {}
+    /// The run is at simulated time `t` (s) after `steps` steps, at `rate` steps/s.
+    fn update(&mut self, t: f64, steps: u64, rate: f64);
+    /// The run has ended.
+    fn finish(&mut self, _status: &Status) {}
+}
+
+/// Options of [`execute`].
+#[derive(Default)]
+pub struct RunOptions<'a> {
+    /// Resume from the checkpoint in the output folder.
+    pub resume: bool,
+    /// Set (by a signal handler, another thread) to stop the run with a checkpoint.
+    pub interrupt: Option<&'a AtomicBool>,
+    /// Progress reports, every 20 steps.
+    pub progress: Option<&'a mut dyn Progress>,
+    /// Print warnings and the closing line to stderr.
+    pub echo: bool,
+}
+
+/// The next output time after `t` (s) on the grid of interval `iv` (s).
+fn next_after(t: f64, iv: f64) -> f64 {
+    ((t / iv + 1e-9).floor() + 1.0) * iv
+}
+
+/// An output at an interval of simulated time.
+struct Schedule {
+    interval: f64,
+    next: f64,
+}
+
+impl Schedule {
+    fn new(interval: f64, t: f64) -> Self {
+        Self {
+            interval,
+            next: next_after(t, interval),
+        }
+    }
+
+    /// True (and the next time set) when the output is due at `t` (s), or at the end.
+    fn due(&mut self, t: f64, end: f64) -> bool {
+        if t >= self.next || t >= end {
+            self.next = next_after(t, self.interval);
+            true
+        } else {
+            false
+        }
+    }
+}
+
+/// The text a checkpoint is written for (see `oilsph_io::output::read_checkpoint`): the
+/// resolved case without its end time, so that a checkpoint belongs to the same case while
+/// the end time may change (to extend a run).
+pub fn checkpoint_key(spec: &oilsph_core::CaseSpec) -> anyhow::Result<String> {
+    let mut s = spec.clone();
+    s.time.end = 0.0;
+    Ok(serde_json::to_string(&s)?)
+}
+
+/// Peak resident memory of this process in bytes (Linux: VmHWM), if known.
+pub fn peak_memory_bytes() -> Option<u64> {
+    let status = std::fs::read_to_string("/proc/self/status").ok()?;
+    let line = status.lines().find(|l| l.starts_with("VmHWM:"))?;
+    let kb: u64 = line.split_whitespace().nth(1)?.parse().ok()?;
+    Some(kb * 1024)
+}
+
+/// Runs `case` into the folder `out`, resuming from its checkpoint if asked.
+pub fn execute(case: &LoadedCase, out: &Path, opts: RunOptions<'_>) -> anyhow::Result<RunSummary> {
+    let RunOptions {
+        resume,
+        interrupt,
+        mut progress,
+        echo,
+    } = opts;
+    let mut sim = case.simulation()?;
+    if echo {
+        for w in &sim.warnings {
+            eprintln!("warning: {w}");
+        }
+    }
+    let case_json = checkpoint_key(&case.spec)?;
+    let end = sim.case.time.end;
+    let mut output = if resume {
+        let cp = read_checkpoint(out, &case_json)?;
+        sim.restore(cp)
+            .map_err(|m| anyhow::anyhow!("{}: {m}", out.display()))?;
+        if echo {
+            eprintln!(
+                "resuming {} at t = {:.6} s (step {})",
+                case.name,
+                sim.time(),
+                sim.steps()
+            );
+        }
+        RunOutput::resume(out, &sim)?
+    } else {
+        let mut o = RunOutput::create(out, &sim)?;
+        o.diagnostics(&mut sim);
+        o.monitors(&sim);
+        o.gauges(&sim);
+        o.snapshot(&sim)?;
+        o
+    };
+    let iv = sim.case.output.clone();
+    let t0 = sim.time();
+    let mut snaps = Schedule::new(iv.snapshot_interval, t0);
+    let mut diags = Schedule::new(iv.diagnostics_interval, t0);
+    let mut mons = Schedule::new(iv.monitors_interval, t0);
+    let mut gauges = Schedule::new(iv.gauges_interval, t0);
+    let n = sim.particles.len();
+    if let Some(p) = progress.as_deref_mut() {
+        p.start(t0, end);
+    }
+    let start = Instant::now();
+    let start_steps = sim.steps();
+    let mut status = Status::Completed;
+    let mut unstable_state = None;
+    while sim.time() < end {
+        if let Err(e) = sim.step() {
+            output.diagnostics(&mut sim);
+            output.monitors(&sim);
+            output.gauges(&sim);
+            output.flush()?;
+            unstable_state = Some(output.extra_snapshot(&sim, "unstable_last.vtu")?);
+            status = Status::Unstable(e.to_string());
+            break;
+        }
+        let t = sim.time();
+        if diags.due(t, end) {
+            output.diagnostics(&mut sim);
+        }
+        if mons.due(t, end) {
+            output.monitors(&sim);
+        }
+        if sim.gauges().is_some() && gauges.due(t, end) {
+            output.gauges(&sim);
+        }
+        if snaps.due(t, end) {
+            output.snapshot(&sim)?;
+            output.checkpoint(&sim, &case_json)?;
+        }
+        let done = sim.steps() - start_steps;
+        if done.is_multiple_of(20) {
+            if let Some(p) = progress.as_deref_mut() {
+                let secs = start.elapsed().as_secs_f64().max(1e-9);
+                p.update(t, sim.steps(), done as f64 / secs);
+            }
+        }
+        if interrupt.is_some_and(|f| f.load(Ordering::SeqCst)) {
+            output.diagnostics(&mut sim);
+            output.monitors(&sim);
+            output.gauges(&sim);
+            output.snapshot(&sim)?;
+            output.checkpoint(&sim, &case_json)?;
+            status = Status::Interrupted;
+            break;
+        }
+    }
+    if let Some(p) = progress {
+        p.finish(&status);
+    }
+    let wall = start.elapsed().as_secs_f64();
+    let steps = sim.steps() - start_steps;
+    output.flush()?;
+    write_run_json(case, &sim, out, &status, steps, wall)?;
+    if echo && status == Status::Completed {
+        let pss = n as f64 * steps as f64 / wall.max(1e-9);
+        eprintln!(
+            "{}: t = {:.4} s in {} steps, {:.1} s wall, {:.2} M particle-steps/s, {} snapshots in {}",
+            case.name,
+            sim.time(),
+            steps,
+            wall,
+            pss / 1e6,
+            output.snapshot_count(),
+            out.display()
+        );
+    }
+    Ok(RunSummary {
+        status,
+        steps,
+        time: sim.time(),
+        wall,
+        particles: n,
+        snapshots: output.snapshot_count(),
+        unstable_state,
+    })
+}
+
+fn write_run_json(
+    case: &LoadedCase,
+    sim: &Simulation,
+    out: &Path,
+    status: &Status,
+    steps: u64,
+    wall: f64,
+) -> anyhow::Result<()> {
+    let kinds = sim.particles.count_kinds();
+    let params = sim.params();
+    let mut per_phase = serde_json::Map::new();
+    for (k, ph) in params.phases.iter().enumerate() {
+        let c = sim
+            .particles
+            .phase
+            .iter()
+            .zip(&sim.particles.kind)
+            .filter(|(&p, &kd)| p as usize == k && kd == Kind::Fluid)
+            .count();
+        per_phase.insert(ph.name.clone(), json!(c));
+    }
+    let bodies: Vec<serde_json::Value> = sim
+        .bodies()
+        .list
+        .iter()
+        .map(|b| {
+            json!({
+                "name": b.name,
+                "kind": b.kind,
+                "motion": b.motion.name(),
+                "particles": b.particles,
+                "reference": [b.reference.x, b.reference.y],
+                "free_slip": b.free_slip,
+                "outlines": b.outlines.iter().map(|o| o.iter().map(|p| [p.x, p.y]).collect::<Vec<_>>()).collect::<Vec<_>>(),
+            })
+        })
+        .collect();
+    let message = match status {
+        Status::Unstable(m) => m.clone(),
+        _ => String::new(),
+    };
+    let n = sim.particles.len();
+    let doc = json!({
+        "oilsph_version": env!("CARGO_PKG_VERSION"),
+        "case_name": case.name,
+        "case_file": case.path.display().to_string(),
+        "status": status.word(),
+        "message": message,
+        "case": case.spec,
+        "still_level": sim.case.still_level,
+        "particles": {
+            "total": n,
+            "fluid": kinds[Kind::Fluid as usize],
+            "boundary": kinds[Kind::Boundary as usize],
+            "fluid_per_phase": per_phase,
+        },
+        "bodies": bodies,
+        "domain": {"min": [sim.case.domain_min.x, sim.case.domain_min.y], "max": [sim.case.domain_max.x, sim.case.domain_max.y]},
+        "h": params.h,
+        "dx": params.dx,
+        "simulated_time": sim.time(),
+        "steps_total": sim.steps(),
+        "timings": {
+            "steps": steps,
+            "wall_seconds": wall,
+            "threads": rayon::current_num_threads(),
+            "particle_steps_per_second": if wall > 0.0 { n as f64 * steps as f64 / wall } else { 0.0 },
+            "peak_memory_bytes": peak_memory_bytes(),
+        },
+    });
+    let path = out.join("run.json");
+    write_atomic(&path, serde_json::to_string_pretty(&doc)?.as_bytes())
+        .with_context(|| path.display().to_string())?;
+    Ok(())
+}

@@ -1,0 +1,1 @@
+//! Studies (placeholder while the runner lands).
