@@ -99,7 +99,7 @@ particle_fields! {
     id: u32,
     /// Initial position (m), the reference for prescribed motions.
     home: Vector,
-    /// Integrator state: position at the start of the step rⁿ (m).
+    /// Integrator state: position at the start of the step rⁿ (m), for every scheme.
     pos_n: Vector,
     /// Integrator state: velocity vⁿ (predictor–corrector, symplectic) or vⁿ⁻¹ (Verlet) (m/s).
     vel_n: Vector,

@@ -224,6 +224,7 @@ impl RateSystem for SphSystem {
 
     fn constrain(&mut self, t: Real, p: &mut Particles) {
         self.bodies.apply(t, p);
+        self.bodies.keep_out_of_thin_plates(p);
         let phases = &self.params.phases;
         p.rho
             .par_iter_mut()
@@ -354,6 +355,8 @@ pub struct Checkpoint {
     pub particles: Particles,
     /// The bodies' states, in index order.
     pub bodies: Vec<BodyState>,
+    /// Corrections of fluid particles out of each thin plate so far.
+    pub thin_corrections: Vec<u64>,
     /// Simulated time (s).
     pub time: Real,
     /// Steps taken.
@@ -545,6 +548,13 @@ impl Simulation {
         Checkpoint {
             particles: self.particles.clone(),
             bodies: self.system.bodies.states(),
+            thin_corrections: self
+                .system
+                .bodies
+                .thin
+                .iter()
+                .map(|t| t.corrections)
+                .collect(),
             time: self.time,
             steps: self.integrator.steps,
             dt_first: self.dt_first,
@@ -561,6 +571,9 @@ impl Simulation {
             ));
         }
         self.system.bodies.restore_states(&c.bodies)?;
+        for (t, &n) in self.system.bodies.thin.iter_mut().zip(&c.thin_corrections) {
+            t.corrections = n;
+        }
         self.particles = c.particles;
         self.time = c.time;
         // Moving bodies' plates and states at the checkpoint's time.

@@ -2,7 +2,7 @@
 //!
 //! Input and output of oilsph: case files (TOML with command-line overrides), VTK XML
 //! snapshots with ParaView `.pvd` series, `diagnostics.csv`, `gauges.csv`, checkpoints, PNG
-//! plots. Every file is written atomically (a temporary sibling, then a rename).
+//! plots, and pictures of the particles (PNG frames, animated GIF). Every file is written atomically (a temporary sibling, then a rename).
 
 #![warn(missing_docs)]
 
@@ -12,5 +12,6 @@ pub mod gauges;
 pub mod output;
 pub mod plot;
 pub mod pvd;
+pub mod render;
 pub mod state;
 pub mod vtk;

@@ -19,7 +19,7 @@ use std::sync::Once;
 /// The embedded font (DejaVu Sans 2.37).
 static FONT: &[u8] = include_bytes!("../assets/DejaVuSans.ttf");
 /// Font family name the plots ask for.
-const FAMILY: &str = "sans-serif";
+pub(crate) const FAMILY: &str = "sans-serif";
 /// Canvas size (pixels).
 pub const SIZE: (u32, u32) = (960, 640);
 
@@ -125,7 +125,7 @@ const PALETTE: [RGBColor; 7] = [
     RGBColor(0, 0, 0),
 ];
 
-fn register_font() {
+pub(crate) fn register_font() {
     static ONCE: Once = Once::new();
     ONCE.call_once(|| {
         // The font is a fixed, valid TrueType file; a failure here is a build defect and

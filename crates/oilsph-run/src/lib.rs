@@ -9,6 +9,7 @@
 
 #![warn(missing_docs)]
 
+pub mod pictures;
 pub mod runner;
 pub mod study;
 

@@ -166,6 +166,8 @@ pub fn execute(case: &LoadedCase, out: &Path, opts: RunOptions<'_>) -> anyhow::R
         o.snapshot(&sim)?;
         o
     };
+    // run.json at the start too, so that tools can read a running case's metadata.
+    write_run_json(case, &sim, out, "running", "", 0, 0.0)?;
     let iv = sim.case.output.clone();
     let t0 = sim.time();
     let mut snaps = Schedule::new(iv.snapshot_interval, t0);
@@ -227,7 +229,11 @@ pub fn execute(case: &LoadedCase, out: &Path, opts: RunOptions<'_>) -> anyhow::R
     let wall = start.elapsed().as_secs_f64();
     let steps = sim.steps() - start_steps;
     output.flush()?;
-    write_run_json(case, &sim, out, &status, steps, wall)?;
+    let message = match &status {
+        Status::Unstable(m) => m.as_str(),
+        _ => "",
+    };
+    write_run_json(case, &sim, out, status.word(), message, steps, wall)?;
     if echo && status == Status::Completed {
         let pss = n as f64 * steps as f64 / wall.max(1e-9);
         eprintln!(
@@ -256,7 +262,8 @@ fn write_run_json(
     case: &LoadedCase,
     sim: &Simulation,
     out: &Path,
-    status: &Status,
+    status: &str,
+    message: &str,
     steps: u64,
     wall: f64,
 ) -> anyhow::Result<()> {
@@ -289,16 +296,12 @@ fn write_run_json(
             })
         })
         .collect();
-    let message = match status {
-        Status::Unstable(m) => m.clone(),
-        _ => String::new(),
-    };
     let n = sim.particles.len();
     let doc = json!({
         "oilsph_version": env!("CARGO_PKG_VERSION"),
         "case_name": case.name,
         "case_file": case.path.display().to_string(),
-        "status": status.word(),
+        "status": status,
         "message": message,
         "case": case.spec,
         "still_level": sim.case.still_level,
@@ -309,6 +312,11 @@ fn write_run_json(
             "fluid_per_phase": per_phase,
         },
         "bodies": bodies,
+        "thin_plates": sim.bodies().thin.iter().map(|t| json!({
+            "body": sim.bodies().list[t.body as usize].name,
+            "thickness": t.thickness,
+            "corrections": t.corrections,
+        })).collect::<Vec<_>>(),
         "domain": {"min": [sim.case.domain_min.x, sim.case.domain_min.y], "max": [sim.case.domain_max.x, sim.case.domain_max.y]},
         "h": params.h,
         "dx": params.dx,

@@ -26,6 +26,34 @@ pub enum Command {
     Bench(BenchArgs),
     /// Run a named validation case against its reference: report.md, metrics.json, plots.
     Validate(ValidateArgs),
+    /// Draw PNG frames of a run's particles and an animated GIF of the run.
+    Render(RenderArgs),
+}
+
+/// Arguments of `oilsph render`.
+#[derive(Debug, Args)]
+pub struct RenderArgs {
+    /// A run's output folder (with snapshots.pvd and run.json).
+    pub out: PathBuf,
+    /// Times (s) of the PNG frames, comma-separated (default: the first, middle and last
+    /// snapshot); each frame is the snapshot nearest to its time.
+    #[arg(long, value_delimiter = ',')]
+    pub times: Vec<f64>,
+    /// What colours the fluid: phase, pressure or speed.
+    #[arg(long, default_value = "phase")]
+    pub field: String,
+    /// Picture width in pixels.
+    #[arg(long, default_value_t = 1200)]
+    pub width: u32,
+    /// Skip the animated GIF.
+    #[arg(long)]
+    pub no_gif: bool,
+    /// Every how many snapshots a GIF frame is taken.
+    #[arg(long, default_value_t = 1)]
+    pub gif_every: usize,
+    /// The region shown, xmin,ymin,xmax,ymax in m (default: the domain).
+    #[arg(long, value_delimiter = ',')]
+    pub region: Vec<f64>,
 }
 
 /// A case file and overrides, common to every command.

@@ -7,6 +7,7 @@
 mod bench;
 mod check;
 mod cli;
+mod render;
 pub mod run_case;
 pub mod validate;
 pub mod wave_checks;
@@ -55,6 +56,7 @@ where
         Command::Run(a) => run_case::run(&a),
         Command::Check(a) => check::run(&a),
         Command::Bench(a) => bench::run(&a),
+        Command::Render(a) => render::run(&a),
         Command::Validate(a) => validate::command(&validate::Options {
             name: a.name,
             list: a.list,

@@ -24,6 +24,16 @@
 //! them from each other), and with Adami walls each of its particles takes one pressure
 //! from the fluid on each side, which the fluid on that side then sees.
 //!
+//! A plate one particle row thick cannot fill the kernel support of the fluid on either
+//! side, and the Wendland kernel's gradient vanishes at r = 0, so a fast fluid particle
+//! can squeeze through its row. The plates are therefore also kept impermeable by a
+//! constraint ([`Bodies::keep_out_of_thin_plates`], after every update of the state): a
+//! fluid particle found inside a thin plate is put back dx/2 outside the face it came
+//! through (the one its position at the start of the step lies beyond), where the lattice
+//! puts the fluid next to a wall, and loses its velocity into the plate. The number of such corrections is counted per plate
+//! (`ThinPlate::corrections`, in `run.json`), so that a run says how often the SPH
+//! boundary alone would not have held.
+//!
 //! The body state (pose and rates of its reference point) is stored with the body, so that
 //! bodies moved by the fluid can be advanced by the integrator and held in checkpoints.
 
@@ -107,6 +117,11 @@ pub struct ThinPlate {
     pub b: Vector,
     /// Unit normal now (left of a → b).
     pub normal: Vector,
+    /// Where a fluid particle found inside the plate is put back: this far (m, dx/2)
+    /// outside the face it came through, where the lattice puts the fluid next to a wall.
+    pub gap: Real,
+    /// Fluid particles put back out of the plate so far (see the module documentation).
+    pub corrections: u64,
 }
 
 impl ThinPlate {
@@ -126,6 +141,47 @@ impl ThinPlate {
     #[inline]
     pub fn distance(&self, r: Vector) -> Real {
         crate::geometry::distance_to_segment(r, self.a, self.b)
+    }
+
+    /// For a point `r` (m) inside the plate that was at `r_before` (m) at the start of the
+    /// step: where to put it back (just outside the face or end it came through: the one
+    /// `r_before` lies beyond; the nearest edge if `r_before` was inside too) and the unit
+    /// normal of that face; `None` when `r` is outside.
+    pub fn exit(&self, r: Vector, r_before: Vector) -> Option<(Vector, Vector)> {
+        let len = self.a.distance(self.b);
+        if len == 0.0 {
+            return None;
+        }
+        let e = (self.b - self.a) / len;
+        let n = self.normal;
+        let frame = |x: Vector| ((x - self.a).dot(e), (x - self.a).dot(n));
+        let (s, q) = frame(r);
+        let half = 0.5 * self.thickness;
+        if !(s > 0.0 && s < len && q.abs() < half) {
+            return None;
+        }
+        let margin = self.gap;
+        let (s0, q0) = frame(r_before);
+        // Which edge: the one the start of the step lies beyond, faces before ends.
+        let edge = if q0 >= half {
+            0
+        } else if q0 <= -half {
+            1
+        } else if s0 <= 0.0 {
+            2
+        } else if s0 >= len {
+            3
+        } else {
+            // Inside at both ends of the step: the nearest edge.
+            let d = [half - q, half + q, s, len - s];
+            (0..4).min_by(|&a, &b| d[a].total_cmp(&d[b])).unwrap_or(0)
+        };
+        Some(match edge {
+            0 => (self.a + e * s + n * (half + margin), n),
+            1 => (self.a + e * s - n * (half + margin), -n),
+            2 => (self.a - e * margin + n * q, -e),
+            _ => (self.a + e * (len + margin) + n * q, e),
+        })
     }
 }
 
@@ -272,6 +328,60 @@ impl Bodies {
             b.state = *s;
         }
         Ok(())
+    }
+
+    /// Puts every fluid particle of `p` found inside a thin plate back just outside it and
+    /// removes its velocity into the plate (the integrator's saved velocity too), counting
+    /// the corrections per plate. Each particle is treated on its own, so the result does
+    /// not depend on the thread count. Returns the number of corrections.
+    pub fn keep_out_of_thin_plates(&mut self, p: &mut Particles) -> u64 {
+        if self.thin.is_empty() {
+            return 0;
+        }
+        let plates = &self.thin;
+        let list = &self.list;
+        let Particles {
+            pos,
+            vel,
+            vel_n,
+            pos_n,
+            kind,
+            ..
+        } = p;
+        let hit: Vec<u16> = pos
+            .par_iter_mut()
+            .zip(vel.par_iter_mut())
+            .zip(vel_n.par_iter_mut())
+            .zip(pos_n.par_iter())
+            .zip(kind.par_iter())
+            .with_min_len(1024)
+            .map(|((((r, v), v_prev), &r_before), &k)| {
+                if k != Kind::Fluid {
+                    return NO_THIN;
+                }
+                for (t, plate) in plates.iter().enumerate() {
+                    let st = &list[plate.body as usize].state;
+                    let v_body = st.velocity + (*r - st.position).perp() * st.omega;
+                    if let Some((r_new, out)) = plate.exit(*r, r_before) {
+                        *r = r_new;
+                        for w in [v, v_prev] {
+                            let into = (*w - v_body).dot(out);
+                            if into < 0.0 {
+                                *w -= out * into;
+                            }
+                        }
+                        return t as u16;
+                    }
+                }
+                NO_THIN
+            })
+            .collect();
+        let mut n = 0;
+        for t in hit.into_iter().filter(|&t| t != NO_THIN) {
+            self.thin[t as usize].corrections += 1;
+            n += 1;
+        }
+        n
     }
 
     /// The thin plate of particle `i`, if it is in one.

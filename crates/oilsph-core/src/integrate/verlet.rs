@@ -30,6 +30,7 @@ pub fn step<S: RateSystem>(
         vel,
         rho,
         kind,
+        pos_n,
         vel_n,
         rho_n,
         ..
@@ -39,9 +40,11 @@ pub fn step<S: RateSystem>(
         .zip(rho.par_iter_mut())
         .zip(vel_n.par_iter_mut())
         .zip(rho_n.par_iter_mut())
+        .zip(pos_n.par_iter_mut())
         .enumerate()
         .with_min_len(1024)
-        .for_each(|(i, ((((r, v), d), v_prev), d_prev))| {
+        .for_each(|(i, (((((r, v), d), v_prev), d_prev), r_start))| {
+            *r_start = *r;
             let d_now = *d;
             *d = if euler {
                 d_now + dt * rates.drho[i]

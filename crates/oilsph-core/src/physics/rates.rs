@@ -160,7 +160,6 @@ fn fluid_particle<K: Kernel>(
         grad_rho,
         near_thin,
         thin,
-        back,
         ..
     } = pre;
     let h = params.h;
@@ -189,7 +188,6 @@ fn fluid_particle<K: Kernel>(
     } else {
         near_thin[i]
     };
-    let sided = !back.is_empty();
 
     // Surface tension: this particle's normal, unit normal and Π_i/ρ_i².
     let eps = st::epsilon(h);
@@ -214,6 +212,16 @@ fn fluid_particle<K: Kernel>(
     };
     let mut kappa = 0.0;
 
+    let me = FluidSide {
+        r: ri,
+        v: vi,
+        press: p_i,
+        rho: rho_i,
+        inv_rho: inv_rho_i,
+        c0: c_i,
+        mu: mu_i,
+        volume_form,
+    };
     let mut acc = Vector::ZERO;
     let mut drho = 0.0;
     let mut max_visc: Real = 0.0;
@@ -225,7 +233,23 @@ fn fluid_particle<K: Kernel>(
                 continue;
             }
             let fluid_j = p.kind[j] == Kind::Fluid;
-            if hide_i != NO_THIN && fluid_j && hidden(thin, hide_i, near_thin[j], ri, p.pos[j]) {
+            if !fluid_j {
+                wall_pair(
+                    kernel,
+                    params,
+                    p,
+                    &pre,
+                    &me,
+                    j,
+                    dr,
+                    r2,
+                    &mut acc,
+                    &mut drho,
+                    &mut max_visc,
+                );
+                continue;
+            }
+            if hide_i != NO_THIN && hidden(thin, hide_i, near_thin[j], ri, p.pos[j]) {
                 continue;
             }
             let r = r2.sqrt();
@@ -233,14 +257,8 @@ fn fluid_particle<K: Kernel>(
             let dv = vi - p.vel[j];
             let vdotr = dv.dot(dr);
             let m_j = p.mass[j];
-            // A thin plate's particle seen from its back: that side's pressure.
-            let (press_j, rho_j) =
-                if sided && !fluid_j && p.thin[j] != NO_THIN && !thin[p.thin[j] as usize].front(ri)
-                {
-                    back[j]
-                } else {
-                    (p.press[j], p.rho[j])
-                };
+            let rho_j = p.rho[j];
+            let press_j = p.press[j];
             let inv_rho_j = 1.0 / rho_j;
             let phase_j = p.phase[j];
             let pj = &params.phases[phase_j as usize];
@@ -252,12 +270,11 @@ fn fluid_particle<K: Kernel>(
             };
 
             let mut scalar = pressure_gradient::pair_scalar(p_i, press_j, inv_rho_i, inv_rho_j);
-            if interfaces && fluid_j && phase_j != phase_i {
+            if interfaces && phase_j != phase_i {
                 let coef = params.pair(phase_i, phase_j).interface_coef;
                 scalar += interface_pressure::pair_scalar(coef, p_i, press_j, inv_rho_i, inv_rho_j);
             }
-            let viscous = fluid_j || !params.is_free_slip(p.body[j]);
-            if alpha > 0.0 && viscous {
+            if alpha > 0.0 {
                 scalar += artificial_viscosity::pair_scalar(
                     alpha,
                     h,
@@ -268,34 +285,29 @@ fn fluid_particle<K: Kernel>(
                     0.5 * (rho_i + rho_j),
                 );
             }
-            if viscous {
-                match laminar {
-                    LaminarModel::None => {}
-                    LaminarModel::Morris => {
-                        let s = laminar_viscosity::morris_scalar(
-                            m_j, mu_i, pj.mu, inv_rho_i, inv_rho_j, r2, f, eta2,
-                        );
-                        acc += dv * s;
-                    }
-                    LaminarModel::Cleary => {
-                        scalar += laminar_viscosity::cleary_scalar(
-                            mu_i, pj.mu, inv_rho_i, inv_rho_j, vdotr, r2, eta2,
-                        );
-                    }
+            match laminar {
+                LaminarModel::None => {}
+                LaminarModel::Morris => {
+                    let s = laminar_viscosity::morris_scalar(
+                        m_j, mu_i, pj.mu, inv_rho_i, inv_rho_j, r2, f, eta2,
+                    );
+                    acc += dv * s;
+                }
+                LaminarModel::Cleary => {
+                    scalar += laminar_viscosity::cleary_scalar(
+                        mu_i, pj.mu, inv_rho_i, inv_rho_j, vdotr, r2, eta2,
+                    );
                 }
             }
             acc -= dr * (m_j * scalar * f);
-
-            if viscous {
-                let visc = (h * vdotr / (r2 + eta2)).abs();
-                max_visc = max_visc.max(visc);
-            }
+            let visc = (h * vdotr / (r2 + eta2)).abs();
+            max_visc = max_visc.max(visc);
 
             match model {
-                Some(SurfaceTensionModel::Morris) if fluid_j && nhat_i != Vector::ZERO => {
+                Some(SurfaceTensionModel::Morris) if nhat_i != Vector::ZERO => {
                     kappa += st::curvature_pair(nhat_i, unit[j], m_j * inv_rho_j, dr, f);
                 }
-                Some(SurfaceTensionModel::HuAdams) if fluid_j => {
+                Some(SurfaceTensionModel::HuAdams) => {
                     let n_j = normals[j];
                     if stress_i != Tensor::ZERO || n_j.length_squared() > eps * eps {
                         let stress_j = capillary_stress(sigma, n_j, eps) * (inv_rho_j * inv_rho_j);
@@ -305,7 +317,7 @@ fn fluid_particle<K: Kernel>(
                 _ => {}
             }
 
-            if diffusion != DiffusionModel::None && fluid_j && phase_j == phase_i {
+            if diffusion != DiffusionModel::None && phase_j == phase_i {
                 let mut drho_ji = rho_j - rho_i;
                 if diffusion == DiffusionModel::Fourtakas {
                     drho_ji -=
@@ -338,15 +350,125 @@ fn fluid_particle<K: Kernel>(
     (acc, drho, info)
 }
 
+/// What a fluid particle brings to its pairs with boundary particles.
+#[derive(Clone, Copy, Debug)]
+struct FluidSide {
+    r: Vector,
+    v: Vector,
+    press: Real,
+    rho: Real,
+    inv_rho: Real,
+    c0: Real,
+    mu: Real,
+    volume_form: bool,
+}
+
+impl FluidSide {
+    fn of(params: &SphParams, p: &Particles, i: usize) -> Self {
+        let ph = &params.phases[p.phase[i] as usize];
+        Self {
+            r: p.pos[i],
+            v: p.vel[i],
+            press: p.press[i],
+            rho: p.rho[i],
+            inv_rho: 1.0 / p.rho[i],
+            c0: ph.c0,
+            mu: ph.mu,
+            volume_form: params.continuity == ContinuityForm::Volume,
+        }
+    }
+}
+
+/// The pair terms of a fluid particle `me` with boundary particle `j` at offset `dr` =
+/// r_me − r_j (m), |dr|² = `r2` < the support squared: continuity, pressure and (unless
+/// `j`'s body is free-slip) viscosity, added to `acc` (m/s²), `drho` (kg/m³/s) and
+/// `max_visc` (m/s). A particle of a thin plate is seen with the pressure of `me`'s side
+/// (Adami walls; see [`crate::bodies`]). A wall never pulls the fluid towards itself: a
+/// fluid particle in tension meets the wall with P = 0 (as the wall's own pressure is
+/// floored at P_b), so that it does not stick to the wall and get drawn into it.
+#[allow(clippy::too_many_arguments)]
+#[inline(always)]
+fn wall_pair<K: Kernel>(
+    kernel: &K,
+    params: &SphParams,
+    p: &Particles,
+    pre: &PrePass<'_>,
+    me: &FluidSide,
+    j: usize,
+    dr: Vector,
+    r2: Real,
+    acc: &mut Vector,
+    drho: &mut Real,
+    max_visc: &mut Real,
+) {
+    let (press_j, rho_j) = if p.thin[j] != NO_THIN
+        && !pre.back.is_empty()
+        && !pre.thin[p.thin[j] as usize].front(me.r)
+    {
+        pre.back[j]
+    } else {
+        (p.press[j], p.rho[j])
+    };
+    let h = params.h;
+    let eta2 = params.eta2();
+    let m_j = p.mass[j];
+    let inv_rho_j = 1.0 / rho_j;
+    let pj = &params.phases[p.phase[j] as usize];
+    let viscous = !params.is_free_slip(p.body[j]);
+    let dv = me.v - p.vel[j];
+    {
+        let f = kernel.f(r2.sqrt());
+        let vdotr = dv.dot(dr);
+        *drho += if me.volume_form {
+            continuity::pair(m_j * me.rho * inv_rho_j, vdotr, f)
+        } else {
+            continuity::pair(m_j, vdotr, f)
+        };
+        let mut scalar =
+            pressure_gradient::pair_scalar(me.press.max(0.0), press_j, me.inv_rho, inv_rho_j);
+        if viscous {
+            if params.alpha > 0.0 {
+                scalar += artificial_viscosity::pair_scalar(
+                    params.alpha,
+                    h,
+                    vdotr,
+                    r2,
+                    eta2,
+                    0.5 * (me.c0 + pj.c0),
+                    0.5 * (me.rho + rho_j),
+                );
+            }
+            match params.laminar {
+                LaminarModel::None => {}
+                LaminarModel::Morris => {
+                    let s = laminar_viscosity::morris_scalar(
+                        m_j, me.mu, pj.mu, me.inv_rho, inv_rho_j, r2, f, eta2,
+                    );
+                    *acc += dv * s;
+                }
+                LaminarModel::Cleary => {
+                    scalar += laminar_viscosity::cleary_scalar(
+                        me.mu, pj.mu, me.inv_rho, inv_rho_j, vdotr, r2, eta2,
+                    );
+                }
+            }
+        }
+        *acc -= dr * (m_j * scalar * f);
+        if viscous {
+            *max_visc = max_visc.max((h * vdotr / (r2 + eta2)).abs());
+        }
+    }
+}
+
 /// A boundary particle: continuity over its fluid neighbours only, in the case's form. In
 /// the volume form its relative compression is that of the fluid next to it, whatever that
 /// fluid's density, so with pressure-matched phases (the same B) a wall pushes back on oil
 /// and water alike. With [`BoundaryModel::Adami`] the walls' density is set from the fluid
 /// before this stage ([`super::wall_extrapolation`]) and not evolved: the rate is zero.
 ///
-/// With `pre.boundary_loads`, also the acceleration that the fluid gives the particle by
-/// the pressure and viscous pair terms, the mirror of what the particle gives the fluid in
-/// [`fluid_particle`] (gravity left out): the body loads.
+/// With `pre.boundary_loads`, also the acceleration that the fluid gives the particle: for
+/// each fluid neighbour j, minus m_j/m_b times what [`wall_pair`] gives j from this
+/// particle, Newton's third law pair by pair (gravity left out).
 #[inline(always)]
 fn boundary_particle<K: Kernel>(
     kernel: &K,
@@ -366,15 +488,6 @@ fn boundary_particle<K: Kernel>(
     let vi = p.vel[i];
     let volume_form = params.continuity == ContinuityForm::Volume;
     let rho_i = p.rho[i];
-    let plate = if !pre.back.is_empty() && p.thin[i] != NO_THIN {
-        Some(&pre.thin[p.thin[i] as usize])
-    } else {
-        None
-    };
-    let h = params.h;
-    let eta2 = params.eta2();
-    let ph = &params.phases[p.phase[i] as usize];
-    let viscous = !params.is_free_slip(p.body[i]);
     let mut drho = 0.0;
     let mut acc = Vector::ZERO;
     for range in grid.neighbour_ranges(i) {
@@ -387,56 +500,22 @@ fn boundary_particle<K: Kernel>(
             if r2 >= supp2 {
                 continue;
             }
-            let f = kernel.f(r2.sqrt());
-            let dv = vi - p.vel[j];
-            let vdotr = dv.dot(dr);
             if !adami {
+                let f = kernel.f(r2.sqrt());
                 let m = if volume_form {
                     p.mass[j] * rho_i / p.rho[j]
                 } else {
                     p.mass[j]
                 };
-                drho += continuity::pair(m, vdotr, f);
+                drho += continuity::pair(m, (vi - p.vel[j]).dot(dr), f);
             }
             if loads {
-                let (press_i, rho_i) = match plate {
-                    Some(pl) if !pl.front(p.pos[j]) => pre.back[i],
-                    _ => (p.press[i], rho_i),
-                };
-                let m_j = p.mass[j];
-                let rho_j = p.rho[j];
-                let (inv_rho_i, inv_rho_j) = (1.0 / rho_i, 1.0 / rho_j);
-                let pj = &params.phases[p.phase[j] as usize];
-                let mut scalar =
-                    pressure_gradient::pair_scalar(press_i, p.press[j], inv_rho_i, inv_rho_j);
-                if viscous {
-                    if params.alpha > 0.0 {
-                        scalar += artificial_viscosity::pair_scalar(
-                            params.alpha,
-                            h,
-                            vdotr,
-                            r2,
-                            eta2,
-                            0.5 * (ph.c0 + pj.c0),
-                            0.5 * (rho_i + rho_j),
-                        );
-                    }
-                    match params.laminar {
-                        LaminarModel::None => {}
-                        LaminarModel::Morris => {
-                            let s = laminar_viscosity::morris_scalar(
-                                m_j, ph.mu, pj.mu, inv_rho_i, inv_rho_j, r2, f, eta2,
-                            );
-                            acc += dv * s;
-                        }
-                        LaminarModel::Cleary => {
-                            scalar += laminar_viscosity::cleary_scalar(
-                                ph.mu, pj.mu, inv_rho_i, inv_rho_j, vdotr, r2, eta2,
-                            );
-                        }
-                    }
-                }
-                acc -= dr * (m_j * scalar * f);
+                let me = FluidSide::of(params, p, j);
+                let (mut a, mut d, mut v) = (Vector::ZERO, 0.0, 0.0);
+                wall_pair(
+                    kernel, params, p, &pre, &me, i, -dr, r2, &mut a, &mut d, &mut v,
+                );
+                acc -= a * (p.mass[j] / p.mass[i]);
             }
         }
     }

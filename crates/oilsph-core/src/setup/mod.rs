@@ -388,6 +388,8 @@ fn add_solid(
             a: part.a,
             b: part.b,
             normal,
+            gap: 0.5 * dx,
+            corrections: 0,
         });
         let plate = Solid::Plate {
             from: part.a,
