@@ -235,7 +235,10 @@ fn fix_for(message: &str) -> String {
 }
 
 /// Sets the dotted `KEY` of `table` to `VALUE`; array elements are addressed by index
-/// (`phases.0.rho0`). Missing table keys are created.
+/// (`phases.0.rho0`). Missing table keys are created. A key ending in `?` (`KEY?=VALUE`) is
+/// optional: where its path does not exist (an index beyond a list, a missing table above
+/// the last key), the override is skipped instead of refused (a study applies one override
+/// to variants with and without a boom).
 fn apply_override(table: &mut toml::Table, arg: &str) -> Result<(), (String, String)> {
     let Some((key, value)) = arg.split_once('=') else {
         return Err((
@@ -244,6 +247,10 @@ fn apply_override(table: &mut toml::Table, arg: &str) -> Result<(), (String, Str
         ));
     };
     let key = key.trim();
+    let (key, optional) = match key.strip_suffix('?') {
+        Some(k) => (k.trim(), true),
+        None => (key, false),
+    };
     let value = value.trim();
     if key.is_empty() {
         return Err((
@@ -256,12 +263,40 @@ fn apply_override(table: &mut toml::Table, arg: &str) -> Result<(), (String, Str
         Err(_) => toml::Value::String(value.to_string()),
     };
     let parts: Vec<&str> = key.split('.').collect();
+    if optional && !path_exists(table, &parts[..parts.len() - 1]) {
+        return Ok(());
+    }
     let mut root = toml::Value::Table(std::mem::take(table));
     let result = set_path(&mut root, &parts, parsed);
     if let toml::Value::Table(t) = root {
         *table = t;
     }
     result
+}
+
+/// True when every part of `parts` names an existing table key or list element.
+fn path_exists(table: &toml::Table, parts: &[&str]) -> bool {
+    let mut cur = match parts.first() {
+        None => return true,
+        Some(p) => match table.get(*p) {
+            Some(v) => v,
+            None => return false,
+        },
+    };
+    for part in &parts[1..] {
+        cur = match cur {
+            toml::Value::Table(t) => match t.get(*part) {
+                Some(v) => v,
+                None => return false,
+            },
+            toml::Value::Array(a) => match part.parse::<usize>().ok().and_then(|i| a.get(i)) {
+                Some(v) => v,
+                None => return false,
+            },
+            _ => return false,
+        };
+    }
+    true
 }
 
 fn set_path(

@@ -14,4 +14,5 @@ pub mod plot;
 pub mod pvd;
 pub mod render;
 pub mod state;
+pub mod table;
 pub mod vtk;

@@ -1,1 +1,1238 @@
-//! Studies (placeholder while the runner lands).
+//! Studies: a family of cases, planned, run N at a time and compared in one report.
+//!
+//! A study file (TOML, see `docs/studies.md`) names a base case and its variants: a named
+//! list of `--set` overrides (each variant may name its own case file), and/or a grid (the
+//! product of value lists, applied on top of every named variant), the metrics to tabulate
+//! (a monitor at a time, the extreme of a load), optional reference values with their
+//! source, the curves to plot for all variants and the times of the pictures.
+//!
+//! - [`plan`] resolves and validates every variant (exit 2 before anything runs) and writes
+//!   into the study folder `plan.json`, `commands.txt` (one `oilsph run` command line per
+//!   variant, what a scheduler runs) and each variant's fully resolved case
+//!   `variants/<name>/case.toml`.
+//! - [`run`] runs the planned variants N at a time (the threads shared), each into
+//!   `runs/<name>/`: a finished variant is skipped, an interrupted one resumed from its
+//!   checkpoint, and one that fails is recorded (`runs/<name>/error.txt`) without stopping
+//!   the others. Results do not depend on N: every run is thread-count independent.
+//! - [`report`] writes `summary.csv`, `metrics.json` and `report.md` with the plots and the
+//!   pictures of every variant.
+//!
+//! Keeping the plan apart from the run is what lets a scheduler (Slurm arrays, Ray) run the
+//! same plan on many machines: each line of `commands.txt` is independent.
+
+use crate::pictures::{render_run, RenderOptions};
+use crate::runner::{checkpoint_key, execute, Progress, RunOptions, Status};
+use anyhow::{anyhow, Context as _};
+use oilsph_core::monitors::Monitor;
+use oilsph_core::Simulation;
+use oilsph_io::atomic::write_atomic;
+use oilsph_io::case_file::{self, LoadedCase};
+use oilsph_io::plot::{write_png, PlotSpec, Series};
+use oilsph_io::render::Field;
+use oilsph_io::table::read_table;
+use serde::{Deserialize, Serialize};
+use std::collections::BTreeMap;
+use std::path::{Path, PathBuf};
+use std::sync::atomic::{AtomicBool, Ordering};
+use std::sync::Mutex;
+
+/// A study file.
+#[derive(Clone, Debug, Deserialize, Serialize, PartialEq)]
+#[serde(deny_unknown_fields)]
+pub struct StudySpec {
+    /// Name (default: the file name without extension).
+    #[serde(default)]
+    pub name: Option<String>,
+    /// Free text, the first paragraph of the report.
+    #[serde(default)]
+    pub description: Option<String>,
+    /// The base case file, relative to the study file.
+    pub base: String,
+    /// Overrides applied to every variant first (`KEY=VALUE`, as `--set`).
+    #[serde(default)]
+    pub set: Vec<String>,
+    /// Named variants; with none, the grid alone (or the base case itself).
+    #[serde(default)]
+    pub variants: Vec<VariantSpec>,
+    /// Axes of the grid: a case key and the values it takes, or an axis name and a list of
+    /// `{ name, set }` tables (one override set per value); every combination is a variant
+    /// (applied on top of every named variant).
+    #[serde(default)]
+    pub grid: BTreeMap<String, Vec<toml::Value>>,
+    /// What to tabulate.
+    #[serde(default)]
+    pub metrics: Vec<MetricSpec>,
+    /// Where the reference values come from.
+    #[serde(default)]
+    pub reference_source: Option<String>,
+    /// Curves plotted against time for all variants.
+    #[serde(default)]
+    pub plots: Vec<CurveSpec>,
+    /// Pictures of every variant.
+    #[serde(default)]
+    pub pictures: Option<PictureSpec>,
+}
+
+/// One named variant.
+#[derive(Clone, Debug, Deserialize, Serialize, PartialEq)]
+#[serde(deny_unknown_fields)]
+pub struct VariantSpec {
+    /// Name: letters, digits, `_`, `-`, `.`, `=`.
+    pub name: String,
+    /// Its own case file instead of the base (relative to the study file).
+    #[serde(default)]
+    pub case: Option<String>,
+    /// Overrides (`KEY=VALUE`), after the study's.
+    #[serde(default)]
+    pub set: Vec<String>,
+    /// Reference values of metrics, by metric name.
+    #[serde(default)]
+    pub reference: BTreeMap<String, f64>,
+    /// A line for the report.
+    #[serde(default)]
+    pub note: Option<String>,
+}
+
+/// How a metric reduces a column to one number.
+#[derive(Clone, Copy, Debug, Deserialize, Serialize, PartialEq, Eq)]
+#[serde(rename_all = "snake_case")]
+pub enum Reduce {
+    /// The value at time `at` (linear interpolation between rows).
+    At,
+    /// The last row's value.
+    Final,
+    /// The largest value over [`from`, `to`].
+    Max,
+    /// The smallest value over [`from`, `to`].
+    Min,
+    /// The largest magnitude over [`from`, `to`], with its sign.
+    MaxAbs,
+    /// The time average over [`from`, `to`] (trapezoidal rule).
+    Mean,
+}
+
+/// A metric: one number per variant from a column of one of its tables.
+#[derive(Clone, Debug, Deserialize, Serialize, PartialEq)]
+#[serde(deny_unknown_fields)]
+pub struct MetricSpec {
+    /// Short name (the key of references and of `summary.csv`).
+    pub name: String,
+    /// What it is, in words (the report's column heading).
+    #[serde(default)]
+    pub label: Option<String>,
+    /// The table: `monitors.csv` (default) or `diagnostics.csv`, `gauges.csv`.
+    #[serde(default)]
+    pub file: Option<String>,
+    /// A column of the table; or give `monitor` (and `quantity`, `phase`).
+    #[serde(default)]
+    pub column: Option<String>,
+    /// A monitor of the case by name: its column for `quantity` and `phase` is looked up
+    /// in each variant's own case (so that a line moved by a variant follows).
+    #[serde(default)]
+    pub monitor: Option<String>,
+    /// Of a monitor: `past` or `flux` (line), `share` (zone), `surface_share`, `front_x`,
+    /// `rear_x` (slick).
+    #[serde(default)]
+    pub quantity: Option<String>,
+    /// Of a monitor: the phase.
+    #[serde(default)]
+    pub phase: Option<String>,
+    /// The reduction (default `at` when `at` is given, else `final`).
+    #[serde(default)]
+    pub reduce: Option<Reduce>,
+    /// Time for `at` (s).
+    #[serde(default)]
+    pub at: Option<f64>,
+    /// Start of the window for max, min, max_abs and mean (s).
+    #[serde(default)]
+    pub from: Option<f64>,
+    /// End of the window (s).
+    #[serde(default)]
+    pub to: Option<f64>,
+    /// Factor on the value (100 for percent).
+    #[serde(default = "one")]
+    pub scale: f64,
+    /// Unit after scaling.
+    #[serde(default)]
+    pub unit: String,
+}
+
+fn one() -> f64 {
+    1.0
+}
+
+/// A curve against time for every variant, in one plot.
+#[derive(Clone, Debug, Deserialize, Serialize, PartialEq)]
+#[serde(deny_unknown_fields)]
+pub struct CurveSpec {
+    /// File stem of the PNG.
+    pub name: String,
+    /// Plot title.
+    #[serde(default)]
+    pub title: Option<String>,
+    /// The table (default `monitors.csv`).
+    #[serde(default)]
+    pub file: Option<String>,
+    /// The column; or `monitor`, `quantity`, `phase` as for metrics.
+    #[serde(default)]
+    pub column: Option<String>,
+    /// A monitor by name.
+    #[serde(default)]
+    pub monitor: Option<String>,
+    /// Of a monitor: the quantity.
+    #[serde(default)]
+    pub quantity: Option<String>,
+    /// Of a monitor: the phase.
+    #[serde(default)]
+    pub phase: Option<String>,
+    /// Factor on the values.
+    #[serde(default = "one")]
+    pub scale: f64,
+    /// Label of the vertical axis (with its unit).
+    #[serde(default)]
+    pub y_label: Option<String>,
+}
+
+/// Pictures of every variant.
+#[derive(Clone, Debug, Deserialize, Serialize, PartialEq)]
+#[serde(deny_unknown_fields)]
+pub struct PictureSpec {
+    /// Times of the frames (s).
+    pub times: Vec<f64>,
+    /// `phase`, `pressure` or `speed`.
+    #[serde(default = "phase_field")]
+    pub field: String,
+    /// The region shown, `[xmin, ymin, xmax, ymax]` (m); default the domain.
+    #[serde(default)]
+    pub region: Option<[f64; 4]>,
+    /// Width of a frame (pixels).
+    #[serde(default = "frame_width")]
+    pub width: u32,
+}
+
+fn phase_field() -> String {
+    "phase".into()
+}
+
+fn frame_width() -> u32 {
+    900
+}
+
+/// A study input that cannot be used: the file, the variant, the key and the fix.
+#[derive(Debug, thiserror::Error)]
+#[error("{file}: {place}: {message}\n  fix: {fix}")]
+pub struct StudyError {
+    /// The file at fault (the study, or a variant's case).
+    pub file: PathBuf,
+    /// Where: `variants[k] (name)`, a key, ...
+    pub place: String,
+    /// What is wrong.
+    pub message: String,
+    /// How to fix it.
+    pub fix: String,
+}
+
+/// One planned variant.
+#[derive(Clone, Debug, Deserialize, Serialize, PartialEq)]
+pub struct PlannedVariant {
+    /// Name.
+    pub name: String,
+    /// The case file it comes from.
+    pub source: PathBuf,
+    /// The overrides applied to it, in order.
+    pub overrides: Vec<String>,
+    /// The fully resolved case file written by the plan.
+    pub case_file: PathBuf,
+    /// Its output folder.
+    pub out: PathBuf,
+    /// The command line that runs it alone.
+    pub command: String,
+    /// Reference values, by metric name.
+    pub reference: BTreeMap<String, f64>,
+    /// A line for the report.
+    pub note: Option<String>,
+    /// Particles (from the set-up).
+    pub particles: usize,
+}
+
+/// A planned study.
+#[derive(Clone, Debug, Deserialize, Serialize, PartialEq)]
+pub struct Plan {
+    /// Name.
+    pub name: String,
+    /// The study file.
+    pub study_file: PathBuf,
+    /// The study folder.
+    pub dir: PathBuf,
+    /// The study as read.
+    pub spec: StudySpec,
+    /// The variants, in order.
+    pub variants: Vec<PlannedVariant>,
+}
+
+/// File name of the plan in the study folder.
+pub const PLAN_FILE: &str = "plan.json";
+
+/// Reads a study file.
+pub fn load(path: &Path) -> Result<StudySpec, StudyError> {
+    let err = |place: &str, message: String, fix: &str| StudyError {
+        file: path.to_path_buf(),
+        place: place.to_string(),
+        message,
+        fix: fix.to_string(),
+    };
+    let text = std::fs::read_to_string(path).map_err(|e| {
+        err(
+            "(file)",
+            format!("cannot read the study file: {e}"),
+            "check the path",
+        )
+    })?;
+    let value: toml::Value = text.parse().map_err(|e: toml::de::Error| {
+        err(
+            "(syntax)",
+            e.to_string().trim_end().to_string(),
+            "correct the TOML syntax at the place shown",
+        )
+    })?;
+    serde_path_to_error::deserialize(value).map_err(|e| {
+        err(
+            &e.path().to_string(),
+            e.inner().message().to_string(),
+            "see docs/studies.md for the keys of a study file",
+        )
+    })
+}
+
+fn valid_variant_name(s: &str) -> bool {
+    !s.is_empty()
+        && s.chars()
+            .all(|c| c.is_ascii_alphanumeric() || "_-.=".contains(c))
+}
+
+/// A value of a grid axis given as `{ name, set }`: its name and overrides.
+fn override_set(v: &toml::Value) -> Option<(String, Vec<String>)> {
+    let t = v.as_table()?;
+    let name = t.get("name")?.as_str()?.to_string();
+    let set = t
+        .get("set")?
+        .as_array()?
+        .iter()
+        .map(|s| s.as_str().map(String::from))
+        .collect::<Option<Vec<_>>>()?;
+    (t.len() == 2).then_some((name, set))
+}
+
+/// A grid value as an override value (TOML) and as part of a variant name.
+fn grid_value(v: &toml::Value) -> (String, String) {
+    let text = match v {
+        toml::Value::String(s) => format!("{s:?}"),
+        other => other.to_string(),
+    };
+    let name: String = text
+        .chars()
+        .map(|c| {
+            if c.is_ascii_alphanumeric() || "-.".contains(c) {
+                c
+            } else {
+                '_'
+            }
+        })
+        .collect();
+    (text, name.trim_matches('_').to_string())
+}
+
+/// The last part of a dotted key, for variant names (`bodies.0.skirt_angle` → `skirt_angle`).
+fn short_key(k: &str) -> &str {
+    k.rsplit('.')
+        .find(|p| p.parse::<usize>().is_err())
+        .unwrap_or(k)
+}
+
+/// A variant before it is resolved: name, case file, overrides, references, note.
+type Expanded = (String, PathBuf, Vec<String>, BTreeMap<String, f64>, Option<String>);
+
+/// The variants of `spec`, grid expanded.
+fn expand(spec: &StudySpec, study_dir: &Path) -> Vec<Expanded> {
+    let base = study_dir.join(&spec.base);
+    let named: Vec<_> = if spec.variants.is_empty() {
+        vec![(
+            String::new(),
+            base.clone(),
+            Vec::new(),
+            BTreeMap::new(),
+            None,
+        )]
+    } else {
+        spec.variants
+            .iter()
+            .map(|v| {
+                let file = v
+                    .case
+                    .as_ref()
+                    .map(|c| study_dir.join(c))
+                    .unwrap_or_else(|| base.clone());
+                (
+                    v.name.clone(),
+                    file,
+                    v.set.clone(),
+                    v.reference.clone(),
+                    v.note.clone(),
+                )
+            })
+            .collect()
+    };
+    // The grid's combinations, in key order, the last key fastest.
+    let mut combos: Vec<(String, Vec<String>)> = vec![(String::new(), Vec::new())];
+    for (key, values) in &spec.grid {
+        let mut next = Vec::new();
+        for (name, sets) in &combos {
+            for v in values {
+                let (part, extra) = match override_set(v) {
+                    Some((n, set)) => (n, set),
+                    None => {
+                        let (text, vname) = grid_value(v);
+                        (
+                            format!("{}={vname}", short_key(key)),
+                            vec![format!("{key}={text}")],
+                        )
+                    }
+                };
+                let n = match (name.is_empty(), part.is_empty()) {
+                    (_, true) => name.clone(),
+                    (true, false) => part,
+                    (false, false) => format!("{name}_{part}"),
+                };
+                let mut s = sets.clone();
+                s.extend(extra);
+                next.push((n, s));
+            }
+        }
+        combos = next;
+    }
+    let mut out = Vec::new();
+    for (vname, file, sets, reference, note) in &named {
+        for (gname, gsets) in &combos {
+            let name = match (vname.is_empty(), gname.is_empty()) {
+                (true, true) => "base".to_string(),
+                (true, false) => gname.clone(),
+                (false, true) => vname.clone(),
+                (false, false) => format!("{vname}_{gname}"),
+            };
+            let mut all = spec.set.clone();
+            all.extend(sets.iter().cloned());
+            all.extend(gsets.iter().cloned());
+            out.push((name, file.clone(), all, reference.clone(), note.clone()));
+        }
+    }
+    out
+}
+
+/// Resolves and validates every variant of the study file `study` and writes the plan into
+/// the study folder `dir` (`plan.json`, `commands.txt`, `variants/<name>/case.toml`).
+pub fn plan(study: &Path, dir: &Path) -> anyhow::Result<Plan> {
+    let spec = load(study)?;
+    let study_dir = study.parent().unwrap_or(Path::new("")).to_path_buf();
+    let name = spec.name.clone().unwrap_or_else(|| {
+        study
+            .file_stem()
+            .map(|s| s.to_string_lossy().into_owned())
+            .unwrap_or_else(|| "study".into())
+    });
+    let bad = |place: String, message: String, fix: &str| StudyError {
+        file: study.to_path_buf(),
+        place,
+        message,
+        fix: fix.to_string(),
+    };
+    for (k, v) in spec.variants.iter().enumerate() {
+        if !valid_variant_name(&v.name) {
+            return Err(bad(
+                format!("variants[{k}].name"),
+                format!("\"{}\" is not a usable name", v.name),
+                "use letters, digits, _, -, . and = only",
+            )
+            .into());
+        }
+        for r in v.reference.keys() {
+            if !spec.metrics.iter().any(|m| &m.name == r) {
+                return Err(bad(
+                    format!("variants[{k}].reference.{r}"),
+                    format!("no metric is called \"{r}\""),
+                    "give references for the metrics of [[metrics]] by their name",
+                )
+                .into());
+            }
+        }
+    }
+    for (key, values) in &spec.grid {
+        if values.is_empty() {
+            return Err(bad(
+                format!("grid.{key}"),
+                "has no values".into(),
+                "give at least one value, e.g. [0.0, 30.0]",
+            )
+            .into());
+        }
+        for (k, v) in values.iter().enumerate() {
+            if v.is_table() && override_set(v).is_none() {
+                return Err(bad(
+                    format!("grid.{key}[{k}]"),
+                    "a table value must be { name = \"...\", set = [\"KEY=VALUE\", ...] }".into(),
+                    "give the value's name and its overrides",
+                )
+                .into());
+            }
+        }
+    }
+    check_metrics(&spec, study)?;
+    let expanded = expand(&spec, &study_dir);
+    let mut seen: Vec<&str> = Vec::new();
+    for (n, ..) in &expanded {
+        if seen.contains(&n.as_str()) {
+            return Err(bad(
+                "variants".into(),
+                format!("two variants are called \"{n}\""),
+                "give every variant its own name",
+            )
+            .into());
+        }
+        seen.push(n);
+    }
+    std::fs::create_dir_all(dir).with_context(|| dir.display().to_string())?;
+    let mut variants = Vec::new();
+    for (k, (vname, file, overrides, reference, note)) in expanded.iter().enumerate() {
+        let place = format!("variant {k} ({vname})");
+        let loaded = case_file::load(file, overrides).map_err(|e| StudyError {
+            file: study.to_path_buf(),
+            place: place.clone(),
+            message: e.to_string(),
+            fix: "correct the variant's overrides or its case file".into(),
+        })?;
+        let sim = loaded.simulation().map_err(|e| StudyError {
+            file: study.to_path_buf(),
+            place: place.clone(),
+            message: e.to_string(),
+            fix: "correct the variant's overrides or its case file".into(),
+        })?;
+        metric_columns(&spec, &sim).map_err(|m| StudyError {
+            file: study.to_path_buf(),
+            place: place.clone(),
+            message: m,
+            fix: "name a monitor and quantity the variant's case has (see [[monitors]])".into(),
+        })?;
+        let mut resolved = loaded.spec.clone();
+        resolved.name = Some(vname.clone());
+        let case_dir = dir.join("variants").join(vname);
+        std::fs::create_dir_all(&case_dir).with_context(|| case_dir.display().to_string())?;
+        let case_file = case_dir.join("case.toml");
+        let text = format!(
+            "# Variant {vname} of the study {name}: {} with {}\n{}",
+            file.display(),
+            if overrides.is_empty() {
+                "no overrides".to_string()
+            } else {
+                overrides.join(" ")
+            },
+            toml::to_string(&resolved).context("writing the resolved case")?
+        );
+        write_atomic(&case_file, text.as_bytes())
+            .with_context(|| case_file.display().to_string())?;
+        let out = dir.join("runs").join(vname);
+        let command = format!(
+            "oilsph run {} --out {} --quiet",
+            case_file.display(),
+            out.display()
+        );
+        variants.push(PlannedVariant {
+            name: vname.clone(),
+            source: file.clone(),
+            overrides: overrides.clone(),
+            case_file,
+            out,
+            command,
+            reference: reference.clone(),
+            note: note.clone(),
+            particles: sim.particles.len(),
+        });
+    }
+    let plan = Plan {
+        name,
+        study_file: study.to_path_buf(),
+        dir: dir.to_path_buf(),
+        spec,
+        variants,
+    };
+    let json = serde_json::to_string_pretty(&plan)?;
+    write_atomic(&dir.join(PLAN_FILE), json.as_bytes())?;
+    let commands: String = plan
+        .variants
+        .iter()
+        .map(|v| format!("{}\n", v.command))
+        .collect();
+    write_atomic(&dir.join("commands.txt"), commands.as_bytes())?;
+    Ok(plan)
+}
+
+fn check_metrics(spec: &StudySpec, study: &Path) -> Result<(), StudyError> {
+    let bad = |place: String, message: String, fix: &str| StudyError {
+        file: study.to_path_buf(),
+        place,
+        message,
+        fix: fix.to_string(),
+    };
+    let mut names: Vec<&str> = Vec::new();
+    for (k, m) in spec.metrics.iter().enumerate() {
+        let f = |key: &str| format!("metrics[{k}].{key}");
+        if names.contains(&m.name.as_str()) {
+            return Err(bad(
+                f("name"),
+                format!("the name \"{}\" is used twice", m.name),
+                "give every metric its own name",
+            ));
+        }
+        names.push(&m.name);
+        if m.column.is_some() == m.monitor.is_some() {
+            return Err(bad(
+                f("column"),
+                "give either column or monitor".into(),
+                "name a column of the table, or a monitor with quantity and phase",
+            ));
+        }
+        let reduce = m.reduce.unwrap_or(if m.at.is_some() {
+            Reduce::At
+        } else {
+            Reduce::Final
+        });
+        if reduce == Reduce::At && !m.at.is_some_and(f64::is_finite) {
+            return Err(bad(
+                f("at"),
+                "is missing: reduce = \"at\" needs a time".into(),
+                "give at = 10.0 (s)",
+            ));
+        }
+        if !m.scale.is_finite() {
+            return Err(bad(f("scale"), "must be finite".into(), "use 1 or 100"));
+        }
+    }
+    Ok(())
+}
+
+/// The column of `sim`'s case that a metric or curve names.
+fn column_of(
+    column: &Option<String>,
+    monitor: &Option<String>,
+    quantity: &Option<String>,
+    phase: &Option<String>,
+    sim: &Simulation,
+) -> Result<String, String> {
+    if let Some(c) = column {
+        return Ok(c.clone());
+    }
+    let Some(name) = monitor else {
+        return Err("neither column nor monitor is given".into());
+    };
+    let m = sim
+        .case
+        .monitors
+        .iter()
+        .find(|m| m.name() == name)
+        .ok_or_else(|| format!("the case has no monitor \"{name}\""))?;
+    let phases: Vec<String> = sim.params().phases.iter().map(|p| p.name.clone()).collect();
+    let phase = phase
+        .clone()
+        .or_else(|| phases.get(1).cloned())
+        .unwrap_or_default();
+    let q = quantity.clone().unwrap_or_else(|| match m {
+        Monitor::Line { .. } => "past".into(),
+        Monitor::Zone { .. } => "share".into(),
+        Monitor::Slick { .. } => "surface_share".into(),
+    });
+    let cols = m.columns(&phases);
+    let want = match m {
+        Monitor::Line { x, .. } => format!("{phase}_{q}_x={x:.3}"),
+        Monitor::Zone { name, .. } | Monitor::Slick { name, .. } => format!("{name}_{phase}_{q}"),
+    };
+    if cols.contains(&want) {
+        Ok(want)
+    } else {
+        Err(format!(
+            "monitor \"{name}\" has no column {want}; its columns are {}",
+            cols.join(", ")
+        ))
+    }
+}
+
+fn metric_columns(spec: &StudySpec, sim: &Simulation) -> Result<Vec<String>, String> {
+    let mut out = Vec::new();
+    for m in &spec.metrics {
+        out.push(column_of(
+            &m.column,
+            &m.monitor,
+            &m.quantity,
+            &m.phase,
+            sim,
+        )?);
+    }
+    for c in &spec.plots {
+        out.push(column_of(
+            &c.column,
+            &c.monitor,
+            &c.quantity,
+            &c.phase,
+            sim,
+        )?);
+    }
+    Ok(out)
+}
+
+/// Reads the plan of the study folder `dir`.
+pub fn read_plan(dir: &Path) -> anyhow::Result<Plan> {
+    let path = dir.join(PLAN_FILE);
+    let text = std::fs::read_to_string(&path).with_context(|| {
+        format!(
+            "{}: no plan (run `oilsph study plan` first)",
+            path.display()
+        )
+    })?;
+    serde_json::from_str(&text).with_context(|| path.display().to_string())
+}
+
+/// Where a variant stands.
+#[derive(Clone, Debug, PartialEq, Serialize)]
+#[serde(rename_all = "snake_case")]
+pub enum VariantState {
+    /// Not run yet.
+    Pending,
+    /// Stopped (interrupted, or killed) with a checkpoint: resumed by the next run.
+    Interrupted,
+    /// Ran to the end.
+    Completed,
+    /// Went unstable (the message).
+    Unstable(String),
+    /// Could not run (the message).
+    Failed(String),
+}
+
+impl VariantState {
+    /// A word for tables.
+    pub fn word(&self) -> &'static str {
+        match self {
+            VariantState::Pending => "not run",
+            VariantState::Interrupted => "interrupted",
+            VariantState::Completed => "completed",
+            VariantState::Unstable(_) => "unstable",
+            VariantState::Failed(_) => "failed",
+        }
+    }
+}
+
+fn read_run_json(out: &Path) -> Option<serde_json::Value> {
+    let text = std::fs::read_to_string(out.join("run.json")).ok()?;
+    serde_json::from_str(&text).ok()
+}
+
+/// The state of variant `v` from its output folder, for the case it was planned with.
+pub fn state_of(v: &PlannedVariant) -> VariantState {
+    if let Ok(msg) = std::fs::read_to_string(v.out.join("error.txt")) {
+        return VariantState::Failed(msg.trim().to_string());
+    }
+    let Some(doc) = read_run_json(&v.out) else {
+        return VariantState::Pending;
+    };
+    // A run of another case (the plan changed) does not count.
+    let same = case_file::load(&v.case_file, &[])
+        .ok()
+        .and_then(|c| serde_json::to_value(&c.spec).ok())
+        .is_some_and(|spec| doc["case"] == spec);
+    if !same {
+        return VariantState::Pending;
+    }
+    match doc["status"].as_str() {
+        Some("completed") => VariantState::Completed,
+        Some("unstable") => VariantState::Unstable(doc["message"].as_str().unwrap_or("").into()),
+        Some(_) if v.out.join(oilsph_io::output::CHECKPOINT_FILE).exists() => {
+            VariantState::Interrupted
+        }
+        _ => VariantState::Pending,
+    }
+}
+
+/// Progress of a whole study.
+pub trait StudyProgress: Sync {
+    /// Variant `name` starts (or resumes), with `particles` particles, towards `end` (s).
+    fn started(&self, name: &str, end: f64);
+    /// Variant `name` is at `t` (s).
+    fn update(&self, name: &str, t: f64, rate: f64);
+    /// Variant `name` ended in `state`.
+    fn finished(&self, name: &str, state: &VariantState);
+}
+
+/// Options of [`run`].
+pub struct StudyRunOptions<'a> {
+    /// Variants run at once.
+    pub jobs: usize,
+    /// Threads in all (shared by the jobs).
+    pub threads: usize,
+    /// Set to stop every running variant with a checkpoint.
+    pub interrupt: Option<&'a AtomicBool>,
+    /// Progress of the study.
+    pub progress: Option<&'a dyn StudyProgress>,
+}
+
+struct JobProgress<'a> {
+    name: &'a str,
+    sink: Option<&'a dyn StudyProgress>,
+}
+
+impl Progress for JobProgress<'_> {
+    fn start(&mut self, _t0: f64, end: f64) {
+        if let Some(s) = self.sink {
+            s.started(self.name, end);
+        }
+    }
+    fn update(&mut self, t: f64, _steps: u64, rate: f64) {
+        if let Some(s) = self.sink {
+            s.update(self.name, t, rate);
+        }
+    }
+}
+
+/// Runs one variant into its folder (resuming it if it was interrupted).
+fn run_variant(
+    v: &PlannedVariant,
+    interrupt: Option<&AtomicBool>,
+    sink: Option<&dyn StudyProgress>,
+) -> VariantState {
+    let state = state_of(v);
+    if state == VariantState::Completed {
+        return state;
+    }
+    let resume = state == VariantState::Interrupted;
+    let _ = std::fs::remove_file(v.out.join("error.txt"));
+    let result = (|| -> anyhow::Result<VariantState> {
+        let case: LoadedCase = case_file::load(&v.case_file, &[])?;
+        let mut progress = JobProgress {
+            name: &v.name,
+            sink,
+        };
+        let opts = RunOptions {
+            resume,
+            interrupt,
+            progress: Some(&mut progress),
+            echo: false,
+        };
+        let summary = execute(&case, &v.out, opts)?;
+        Ok(match summary.status {
+            Status::Completed => VariantState::Completed,
+            Status::Unstable(m) => VariantState::Unstable(m),
+            Status::Interrupted => VariantState::Interrupted,
+        })
+    })();
+    let result = match result {
+        Ok(s) => s,
+        Err(e) => {
+            let msg = format!("{e:#}");
+            let _ = std::fs::create_dir_all(&v.out);
+            let _ = write_atomic(&v.out.join("error.txt"), msg.as_bytes());
+            VariantState::Failed(msg)
+        }
+    };
+    if let Some(s) = sink {
+        s.finished(&v.name, &result);
+    }
+    result
+}
+
+/// Runs every variant of `plan` that has not finished, `opts.jobs` at a time, and returns
+/// each variant's state, in plan order.
+pub fn run(plan: &Plan, opts: &StudyRunOptions<'_>) -> anyhow::Result<Vec<VariantState>> {
+    let jobs = opts.jobs.max(1).min(plan.variants.len().max(1));
+    let per_job = (opts.threads / jobs).max(1);
+    let next = Mutex::new(0usize);
+    let states: Mutex<Vec<Option<VariantState>>> = Mutex::new(vec![None; plan.variants.len()]);
+    std::thread::scope(|scope| -> anyhow::Result<()> {
+        let mut handles = Vec::new();
+        for _ in 0..jobs {
+            let pool = rayon::ThreadPoolBuilder::new()
+                .num_threads(per_job)
+                .build()
+                .context("setting up the threads of a study job")?;
+            let (next, states) = (&next, &states);
+            handles.push(scope.spawn(move || loop {
+                if opts.interrupt.is_some_and(|f| f.load(Ordering::SeqCst)) {
+                    break;
+                }
+                let k = {
+                    let mut n = next.lock().expect("the queue is intact");
+                    let k = *n;
+                    *n += 1;
+                    k
+                };
+                let Some(v) = plan.variants.get(k) else {
+                    break;
+                };
+                let state = std::panic::catch_unwind(std::panic::AssertUnwindSafe(|| {
+                    pool.install(|| run_variant(v, opts.interrupt, opts.progress))
+                }))
+                .unwrap_or_else(|_| {
+                    let msg = "the run panicked (a bug: please report it)".to_string();
+                    let _ = write_atomic(&v.out.join("error.txt"), msg.as_bytes());
+                    VariantState::Failed(msg)
+                });
+                states.lock().expect("the states are intact")[k] = Some(state);
+            }));
+        }
+        for h in handles {
+            let _ = h.join();
+        }
+        Ok(())
+    })?;
+    let states = states.into_inner().expect("the states are intact");
+    Ok(plan
+        .variants
+        .iter()
+        .zip(states)
+        .map(|(v, s)| s.unwrap_or_else(|| state_of(v)))
+        .collect())
+}
+
+/// One variant's row of the report.
+#[derive(Clone, Debug, Serialize)]
+pub struct VariantResult {
+    /// Name.
+    pub name: String,
+    /// State.
+    pub state: VariantState,
+    /// Metric values by metric name (NaN where not available).
+    pub metrics: BTreeMap<String, f64>,
+    /// Reference values by metric name.
+    pub reference: BTreeMap<String, f64>,
+    /// Wall time of the run (s), from `run.json`.
+    pub wall_seconds: Option<f64>,
+    /// Particles.
+    pub particles: usize,
+    /// Time steps.
+    pub steps: Option<u64>,
+    /// Thin-plate corrections (see `oilsph_core::bodies`).
+    pub thin_corrections: u64,
+}
+
+fn table_path(v: &PlannedVariant, file: &Option<String>) -> PathBuf {
+    v.out
+        .join(file.as_deref().unwrap_or(oilsph_io::output::MONITORS_FILE))
+}
+
+/// The (t, value) curve of `column` in `file` of variant `v`, scaled.
+fn curve_of(
+    v: &PlannedVariant,
+    file: &Option<String>,
+    column: &str,
+    scale: f64,
+) -> anyhow::Result<Vec<(f64, f64)>> {
+    let table = read_table(&table_path(v, file))?;
+    Ok(table
+        .curve("t", column)?
+        .into_iter()
+        .map(|(t, y)| (t, y * scale))
+        .collect())
+}
+
+/// Reduces a curve as a metric asks.
+pub fn reduce(curve: &[(f64, f64)], m: &MetricSpec) -> f64 {
+    let how = m.reduce.unwrap_or(if m.at.is_some() {
+        Reduce::At
+    } else {
+        Reduce::Final
+    });
+    let (from, to) = (
+        m.from.unwrap_or(f64::NEG_INFINITY),
+        m.to.unwrap_or(f64::INFINITY),
+    );
+    let window = || {
+        curve
+            .iter()
+            .filter(move |(t, y)| *t >= from && *t <= to && y.is_finite())
+    };
+    match how {
+        Reduce::Final => curve.last().map_or(f64::NAN, |p| p.1),
+        Reduce::At => {
+            let t = m.at.unwrap_or(f64::NAN);
+            match curve.windows(2).find(|w| w[0].0 <= t && t <= w[1].0) {
+                Some(w) if w[1].0 > w[0].0 => {
+                    w[0].1 + (w[1].1 - w[0].1) * (t - w[0].0) / (w[1].0 - w[0].0)
+                }
+                Some(w) => w[1].1,
+                None => f64::NAN,
+            }
+        }
+        Reduce::Max => window().map(|p| p.1).fold(f64::NAN, f64::max),
+        Reduce::Min => window().map(|p| p.1).fold(f64::NAN, f64::min),
+        Reduce::MaxAbs => window().map(|p| p.1).fold(f64::NAN, |a, b| {
+            if a.is_nan() || b.abs() > a.abs() {
+                b
+            } else {
+                a
+            }
+        }),
+        Reduce::Mean => {
+            let pts: Vec<(f64, f64)> = window().copied().collect();
+            let span = pts.last().map_or(0.0, |l| l.0) - pts.first().map_or(0.0, |f| f.0);
+            if pts.len() < 2 || span <= 0.0 {
+                return pts.first().map_or(f64::NAN, |p| p.1);
+            }
+            pts.windows(2)
+                .map(|w| 0.5 * (w[0].1 + w[1].1) * (w[1].0 - w[0].0))
+                .sum::<f64>()
+                / span
+        }
+    }
+}
+
+/// The results of every variant of `plan` from their output folders.
+pub fn results(plan: &Plan) -> Vec<VariantResult> {
+    plan.variants
+        .iter()
+        .map(|v| {
+            let state = state_of(v);
+            let sim = case_file::load(&v.case_file, &[])
+                .ok()
+                .and_then(|c| c.simulation().ok());
+            let mut metrics = BTreeMap::new();
+            for m in &plan.spec.metrics {
+                let value = sim
+                    .as_ref()
+                    .and_then(|s| column_of(&m.column, &m.monitor, &m.quantity, &m.phase, s).ok())
+                    .and_then(|c| curve_of(v, &m.file, &c, m.scale).ok())
+                    .map(|curve| reduce(&curve, m))
+                    .unwrap_or(f64::NAN);
+                let value = if state == VariantState::Completed {
+                    value
+                } else {
+                    f64::NAN
+                };
+                metrics.insert(m.name.clone(), value);
+            }
+            let doc = read_run_json(&v.out);
+            let thin_corrections = doc
+                .as_ref()
+                .and_then(|d| d["thin_plates"].as_array().cloned())
+                .map(|a| a.iter().filter_map(|t| t["corrections"].as_u64()).sum())
+                .unwrap_or(0);
+            VariantResult {
+                name: v.name.clone(),
+                state,
+                metrics,
+                reference: v.reference.clone(),
+                wall_seconds: doc
+                    .as_ref()
+                    .and_then(|d| d["timings"]["wall_seconds"].as_f64()),
+                particles: v.particles,
+                steps: doc.as_ref().and_then(|d| d["steps_total"].as_u64()),
+                thin_corrections,
+            }
+        })
+        .collect()
+}
+
+fn fmt(v: f64) -> String {
+    if v.is_nan() {
+        "–".into()
+    } else if v.abs() >= 100.0 {
+        format!("{v:.1}")
+    } else {
+        format!("{v:.3}")
+    }
+}
+
+/// Writes `summary.csv`, `metrics.json` and `report.md` (with its plots and pictures) into
+/// the study folder; returns the report's path.
+pub fn report(plan: &Plan, pictures: bool) -> anyhow::Result<PathBuf> {
+    let dir = &plan.dir;
+    let res = results(plan);
+    let spec = &plan.spec;
+    // summary.csv: results only (no timings), so that it is the same for any --jobs.
+    let mut csv = String::from("variant,status");
+    for m in &spec.metrics {
+        csv.push_str(&format!(",{},{}_reference", m.name, m.name));
+    }
+    csv.push('\n');
+    for r in &res {
+        csv.push_str(&format!("{},{}", r.name, r.state.word()));
+        for m in &spec.metrics {
+            let v = r.metrics.get(&m.name).copied().unwrap_or(f64::NAN);
+            let refv = r.reference.get(&m.name).copied().unwrap_or(f64::NAN);
+            csv.push_str(&format!(",{v},{refv}"));
+        }
+        csv.push('\n');
+    }
+    write_atomic(&dir.join("summary.csv"), csv.as_bytes())?;
+    let json = serde_json::json!({
+        "study": plan.name,
+        "description": spec.description,
+        "reference_source": spec.reference_source,
+        "metrics": spec.metrics,
+        "variants": res,
+    });
+    write_atomic(
+        &dir.join("metrics.json"),
+        serde_json::to_string_pretty(&json)?.as_bytes(),
+    )?;
+
+    let mut md = format!("# Study `{}`\n\n", plan.name);
+    if let Some(d) = &spec.description {
+        md.push_str(&format!("{}\n\n", d.trim()));
+    }
+    md.push_str(&format!(
+        "Study file `{}`, {} variants; each runs alone with the command in `commands.txt`.\n\n",
+        plan.study_file.display(),
+        plan.variants.len()
+    ));
+    md.push_str("| variant | status |");
+    for m in &spec.metrics {
+        let label = m.label.clone().unwrap_or_else(|| m.name.clone());
+        let unit = if m.unit.is_empty() {
+            String::new()
+        } else {
+            format!(" ({})", m.unit)
+        };
+        md.push_str(&format!(" {label}{unit} | reference |"));
+    }
+    md.push_str("\n|---|---|");
+    for _ in &spec.metrics {
+        md.push_str("---|---|");
+    }
+    md.push('\n');
+    for r in &res {
+        md.push_str(&format!("| {} | {} |", r.name, r.state.word()));
+        for m in &spec.metrics {
+            let v = r.metrics.get(&m.name).copied().unwrap_or(f64::NAN);
+            let refv = r.reference.get(&m.name).copied().unwrap_or(f64::NAN);
+            md.push_str(&format!(" {} | {} |", fmt(v), fmt(refv)));
+        }
+        md.push('\n');
+    }
+    if let Some(src) = &spec.reference_source {
+        md.push_str(&format!("\nReference values: {src}.\n"));
+    }
+    let trouble: Vec<&VariantResult> = res
+        .iter()
+        .filter(|r| r.state != VariantState::Completed)
+        .collect();
+    if !trouble.is_empty() {
+        md.push_str("\n**Not completed:**\n\n");
+        for r in trouble {
+            let why = match &r.state {
+                VariantState::Unstable(m) | VariantState::Failed(m) => format!(": {m}"),
+                _ => String::new(),
+            };
+            md.push_str(&format!("- `{}`: {}{why}\n", r.name, r.state.word()));
+        }
+    }
+    let notes: Vec<(&str, &str)> = plan
+        .variants
+        .iter()
+        .filter_map(|v| v.note.as_deref().map(|n| (v.name.as_str(), n)))
+        .collect();
+    if !notes.is_empty() {
+        md.push_str("\n**Variants:**\n\n");
+        for (n, note) in notes {
+            md.push_str(&format!("- `{n}`: {note}\n"));
+        }
+    }
+    // Plots.
+    for c in &spec.plots {
+        let mut series = Vec::new();
+        for v in &plan.variants {
+            let Some(sim) = case_file::load(&v.case_file, &[])
+                .ok()
+                .and_then(|c| c.simulation().ok())
+            else {
+                continue;
+            };
+            let Ok(col) = column_of(&c.column, &c.monitor, &c.quantity, &c.phase, &sim) else {
+                continue;
+            };
+            if let Ok(pts) = curve_of(v, &c.file, &col, c.scale) {
+                series.push(Series::line(v.name.clone(), pts));
+            }
+        }
+        if series.is_empty() {
+            continue;
+        }
+        let plot = PlotSpec {
+            title: c.title.clone().unwrap_or_else(|| c.name.clone()),
+            x_label: "t (s)".into(),
+            y_label: c.y_label.clone().unwrap_or_else(|| c.name.clone()),
+            series,
+        };
+        let file = format!("{}.png", c.name);
+        if write_png(&dir.join(&file), &plot).is_ok() {
+            md.push_str(&format!(
+                "\n## {}\n\n![{}]({file})\n",
+                plot.title, plot.title
+            ));
+        }
+    }
+    // Pictures.
+    if let (true, Some(p)) = (pictures, &spec.pictures) {
+        let field = Field::parse(&p.field)
+            .ok_or_else(|| anyhow!("pictures.field: unknown field {}", p.field))?;
+        md.push_str("\n## Pictures\n\n");
+        for v in &plan.variants {
+            if state_of(v) != VariantState::Completed {
+                continue;
+            }
+            let frames_dir = dir.join("frames").join(&v.name);
+            let opts = RenderOptions {
+                times: p.times.clone(),
+                field,
+                width: p.width,
+                gif_every: None,
+                region: p.region.map(|r| ([r[0], r[1]], [r[2], r[3]])),
+                frames_dir: Some(frames_dir),
+            };
+            match render_run(&v.out, &opts) {
+                Ok(files) => {
+                    md.push_str(&format!("**{}**\n\n", v.name));
+                    for f in files {
+                        let rel = f.strip_prefix(dir).unwrap_or(&f);
+                        md.push_str(&format!(
+                            "![{} {}]({})\n",
+                            v.name,
+                            rel.display(),
+                            rel.display()
+                        ));
+                    }
+                    md.push('\n');
+                }
+                Err(e) => md.push_str(&format!("`{}`: no pictures ({e})\n\n", v.name)),
+            }
+        }
+    }
+    // Timings.
+    md.push_str("\n## Runs\n\n| variant | particles | steps | wall time (s) | thin-plate corrections |\n|---|---|---|---|---|\n");
+    for r in &res {
+        md.push_str(&format!(
+            "| {} | {} | {} | {} | {} |\n",
+            r.name,
+            r.particles,
+            r.steps.map_or("–".into(), |s| s.to_string()),
+            r.wall_seconds.map_or("–".into(), |w| format!("{w:.0}")),
+            r.thin_corrections
+        ));
+    }
+    let total: f64 = res.iter().filter_map(|r| r.wall_seconds).sum();
+    md.push_str(&format!(
+        "\nSum of the variants' wall times: {total:.0} s.\n"
+    ));
+    let path = dir.join("report.md");
+    write_atomic(&path, md.as_bytes())?;
+    Ok(path)
+}
+
+/// The key a completed variant's checkpoint is written for (to tell a changed plan).
+pub fn variant_key(v: &PlannedVariant) -> anyhow::Result<String> {
+    let case = case_file::load(&v.case_file, &[])?;
+    checkpoint_key(&case.spec)
+}

@@ -28,6 +28,47 @@ pub enum Command {
     Validate(ValidateArgs),
     /// Draw PNG frames of a run's particles and an animated GIF of the run.
     Render(RenderArgs),
+    /// Plan, run and report a study: a family of cases (see docs/studies.md).
+    #[command(subcommand)]
+    Study(StudyCommand),
+}
+
+/// The study commands.
+#[derive(Debug, Subcommand)]
+pub enum StudyCommand {
+    /// Validate every variant and write the plan: plan.json, commands.txt, variants/*/case.toml.
+    Plan(StudyArgs),
+    /// Plan, then run the variants not finished yet, N at a time; then write the report.
+    Run(StudyRunArgs),
+    /// Write summary.csv, metrics.json and report.md (plots, pictures) from the runs so far.
+    Report(StudyArgs),
+}
+
+/// A study file and its folder.
+#[derive(Debug, Args)]
+pub struct StudyArgs {
+    /// The study file (TOML), e.g. studies/table1.toml.
+    pub study: PathBuf,
+    /// The study folder (default: out/studies/<study name>).
+    #[arg(long)]
+    pub out: Option<PathBuf>,
+    /// Leave the pictures out of the report.
+    #[arg(long)]
+    pub no_pictures: bool,
+}
+
+/// Arguments of `oilsph study run`.
+#[derive(Debug, Args)]
+pub struct StudyRunArgs {
+    /// Study file and folder.
+    #[command(flatten)]
+    pub study: StudyArgs,
+    /// Variants run at once (the threads are shared among them).
+    #[arg(long, default_value_t = 1)]
+    pub jobs: usize,
+    /// No progress display.
+    #[arg(long)]
+    pub quiet: bool,
 }
 
 /// Arguments of `oilsph render`.

@@ -9,6 +9,7 @@ mod check;
 mod cli;
 mod render;
 pub mod run_case;
+mod study;
 pub mod validate;
 pub mod wave_checks;
 
@@ -57,6 +58,7 @@ where
         Command::Check(a) => check::run(&a),
         Command::Bench(a) => bench::run(&a),
         Command::Render(a) => render::run(&a),
+        Command::Study(c) => study::run(&c),
         Command::Validate(a) => validate::command(&validate::Options {
             name: a.name,
             list: a.list,

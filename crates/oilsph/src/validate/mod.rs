@@ -21,7 +21,7 @@ mod report;
 pub mod rising_plume;
 pub mod static_drop;
 pub mod stats;
-pub mod table;
+
 pub mod waves;
 
 use crate::run_case::{self, Status};
@@ -36,7 +36,7 @@ use std::path::{Path, PathBuf};
 use std::time::Instant;
 
 pub use oilsph_io::plot::{PlotSpec, Series, Style};
-pub use table::{parse_records, parse_table, read_table, Records, Table};
+pub use oilsph_io::table::{parse_records, parse_table, read_table, Records, Table};
 
 /// How a metric is judged (shown in the report; also `check` in `metrics.json`).
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]

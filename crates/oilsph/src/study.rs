@@ -1,0 +1,182 @@
+//! `oilsph study plan | run | report`: the study commands of `oilsph-run`, with one
+//! progress display for the whole study and the program's interrupt flag.
+
+use crate::cli::{StudyArgs, StudyCommand};
+use crate::{EXIT_FAILED, EXIT_INPUT, EXIT_INTERRUPTED, EXIT_OK};
+use indicatif::{MultiProgress, ProgressBar, ProgressStyle};
+use oilsph_run::study::{self, StudyProgress, StudyRunOptions, VariantState};
+use std::collections::HashMap;
+use std::path::PathBuf;
+use std::sync::atomic::Ordering;
+use std::sync::Mutex;
+
+/// The study folder: `--out`, or `out/studies/<name>` (the name from the file).
+fn folder(a: &StudyArgs) -> Result<PathBuf, i32> {
+    if let Some(o) = &a.out {
+        return Ok(o.clone());
+    }
+    let spec = study::load(&a.study).map_err(|e| {
+        eprintln!("error: {e}");
+        EXIT_INPUT
+    })?;
+    let name = spec.name.unwrap_or_else(|| {
+        a.study
+            .file_stem()
+            .map(|s| s.to_string_lossy().into_owned())
+            .unwrap_or_else(|| "study".into())
+    });
+    Ok(PathBuf::from("out").join("studies").join(name))
+}
+
+fn plan(a: &StudyArgs) -> Result<study::Plan, i32> {
+    let dir = folder(a)?;
+    study::plan(&a.study, &dir).map_err(|e| {
+        eprintln!("error: {e:#}");
+        EXIT_INPUT
+    })
+}
+
+/// One bar per running variant under a bar of the whole study.
+struct Bars {
+    multi: MultiProgress,
+    total: ProgressBar,
+    jobs: Mutex<HashMap<String, ProgressBar>>,
+}
+
+impl StudyProgress for Bars {
+    fn started(&self, name: &str, end: f64) {
+        let b = self.multi.add(ProgressBar::new(1_000_000));
+        b.set_style(
+            ProgressStyle::with_template("  {prefix:<24} [{bar:30}] {msg}")
+                .expect("valid template")
+                .progress_chars("=> "),
+        );
+        b.set_prefix(name.to_string());
+        b.set_message(format!("t = 0 / {end} s"));
+        b.set_length((end * 1e3) as u64);
+        self.jobs.lock().expect("bars").insert(name.to_string(), b);
+    }
+    fn update(&self, name: &str, t: f64, rate: f64) {
+        if let Some(b) = self.jobs.lock().expect("bars").get(name) {
+            b.set_position((t * 1e3) as u64);
+            b.set_message(format!("t = {t:.3} s, {rate:.0} steps/s"));
+        }
+    }
+    fn finished(&self, name: &str, state: &VariantState) {
+        if let Some(b) = self.jobs.lock().expect("bars").remove(name) {
+            b.finish_and_clear();
+        }
+        self.total.inc(1);
+        self.multi.println(format!("{name}: {}", state.word())).ok();
+    }
+}
+
+pub(crate) fn run(c: &StudyCommand) -> i32 {
+    match c {
+        StudyCommand::Plan(a) => match plan(a) {
+            Ok(p) => {
+                println!(
+                    "{}: {} variants planned in {}",
+                    p.name,
+                    p.variants.len(),
+                    p.dir.display()
+                );
+                for v in &p.variants {
+                    println!("  {:<28} {} particles  {}", v.name, v.particles, v.command);
+                }
+                EXIT_OK
+            }
+            Err(code) => code,
+        },
+        StudyCommand::Report(a) => {
+            let p = match plan(a) {
+                Ok(p) => p,
+                Err(code) => return code,
+            };
+            match study::report(&p, !a.no_pictures) {
+                Ok(path) => {
+                    println!("{}", path.display());
+                    EXIT_OK
+                }
+                Err(e) => {
+                    eprintln!("error: {e:#}");
+                    EXIT_FAILED
+                }
+            }
+        }
+        StudyCommand::Run(a) => {
+            if a.jobs == 0 {
+                eprintln!("error: --jobs must be at least 1");
+                return EXIT_INPUT;
+            }
+            let p = match plan(&a.study) {
+                Ok(p) => p,
+                Err(code) => return code,
+            };
+            let flag = crate::run_case::interrupt_flag();
+            flag.store(false, Ordering::SeqCst);
+            let multi = if a.quiet {
+                MultiProgress::with_draw_target(indicatif::ProgressDrawTarget::hidden())
+            } else {
+                MultiProgress::new()
+            };
+            let total = multi.add(ProgressBar::new(p.variants.len() as u64));
+            total.set_style(
+                ProgressStyle::with_template("{prefix} {pos}/{len} variants | {elapsed_precise}")
+                    .expect("valid template"),
+            );
+            total.set_prefix(format!("study {}:", p.name));
+            let bars = Bars {
+                multi,
+                total,
+                jobs: Mutex::new(HashMap::new()),
+            };
+            let opts = StudyRunOptions {
+                jobs: a.jobs,
+                threads: rayon::current_num_threads(),
+                interrupt: Some(flag),
+                progress: Some(&bars),
+            };
+            let states = match study::run(&p, &opts) {
+                Ok(s) => s,
+                Err(e) => {
+                    eprintln!("error: {e:#}");
+                    return EXIT_FAILED;
+                }
+            };
+            bars.total.finish_and_clear();
+            let report = study::report(&p, !a.study.no_pictures);
+            match &report {
+                Ok(path) => println!("{}", path.display()),
+                Err(e) => eprintln!("error: the report: {e:#}"),
+            }
+            if flag.load(Ordering::SeqCst) {
+                eprintln!(
+                    "interrupted; the unfinished variants resume with: oilsph study run {}{}",
+                    a.study.study.display(),
+                    a.study
+                        .out
+                        .as_ref()
+                        .map(|o| format!(" --out {}", o.display()))
+                        .unwrap_or_default()
+                );
+                return EXIT_INTERRUPTED;
+            }
+            let failed = states
+                .iter()
+                .filter(|s| **s != VariantState::Completed)
+                .count();
+            if failed > 0 {
+                eprintln!(
+                    "{failed} of {} variants did not complete (see the report)",
+                    states.len()
+                );
+                EXIT_FAILED
+            } else if report.is_err() {
+                EXIT_FAILED
+            } else {
+                EXIT_OK
+            }
+        }
+    }
+}

@@ -1,0 +1,255 @@
+//! `oilsph study` end to end: a coarse Table 1 (dx 0.1 m, 2 s, without and with the boom)
+//! in which the boom lowers the share of oil past x = 12.5 m, with the same results for
+//! `--jobs 1` and `--jobs 2`; a rerun that skips the finished variants; a variant with an
+//! impossible value refused before anything runs; a variant that goes unstable without
+//! stopping the others.
+
+mod common;
+use common::{case_path, oilsph, scratch};
+use std::path::Path;
+
+fn study(dir: &Path, text: &str) -> std::path::PathBuf {
+    let path = dir.join("study.toml");
+    std::fs::write(&path, text).unwrap();
+    path
+}
+
+fn run(args: &[&str]) -> std::process::Output {
+    oilsph().args(args).output().expect("oilsph runs")
+}
+
+/// The `passed` column of a `summary.csv`, by variant.
+fn passed(summary: &str) -> Vec<(String, f64)> {
+    summary
+        .lines()
+        .skip(1)
+        .map(|l| {
+            let c: Vec<&str> = l.split(',').collect();
+            assert_eq!(c[1], "completed", "{l}");
+            (c[0].to_string(), c[2].parse().unwrap())
+        })
+        .collect()
+}
+
+#[test]
+fn a_coarse_table1_boom_lowers_the_share_and_jobs_do_not_change_it() {
+    let dir = scratch("study_coarse");
+    let text = format!(
+        r#"
+name = "coarse_table1"
+base = "{}"
+set = ["resolution.dx=0.1", "time.end=2.0", "output.interval=0.5", "output.diagnostics_interval=0.1"]
+
+[[variants]]
+name = "no_boom"
+case = "{}"
+
+[[variants]]
+name = "boom_0"
+
+[[metrics]]
+name = "passed"
+monitor = "boom_line"
+at = 2.0
+scale = 100.0
+unit = "%"
+
+[[metrics]]
+name = "boom_fx_max"
+file = "diagnostics.csv"
+column = "boom_fx"
+reduce = "max_abs"
+
+[[plots]]
+name = "passed"
+monitor = "boom_line"
+scale = 100.0
+"#,
+        case_path("oil_beach_boom").display(),
+        case_path("oil_beach").display()
+    );
+    let file = study(&dir, &text);
+    let (one, two) = (dir.join("jobs1"), dir.join("jobs2"));
+    for (out, jobs) in [(&one, "1"), (&two, "2")] {
+        let o = run(&[
+            "study",
+            "run",
+            file.to_str().unwrap(),
+            "--out",
+            out.to_str().unwrap(),
+            "--jobs",
+            jobs,
+            "--quiet",
+            "--no-pictures",
+        ]);
+        assert!(
+            o.status.success(),
+            "jobs {jobs}: {}",
+            String::from_utf8_lossy(&o.stderr)
+        );
+    }
+    let s1 = std::fs::read_to_string(one.join("summary.csv")).unwrap();
+    let s2 = std::fs::read_to_string(two.join("summary.csv")).unwrap();
+    assert_eq!(s1, s2, "summary.csv differs between --jobs 1 and 2");
+    for v in ["no_boom", "boom_0"] {
+        for f in ["monitors.csv", "diagnostics.csv"] {
+            let a = std::fs::read(one.join("runs").join(v).join(f)).unwrap();
+            let b = std::fs::read(two.join("runs").join(v).join(f)).unwrap();
+            assert!(a == b, "{v}/{f} differs between --jobs 1 and 2");
+        }
+    }
+    let p = passed(&s1);
+    assert_eq!(p[0].0, "no_boom");
+    assert!(
+        p[0].1 > 10.0,
+        "hardly any oil passed without the boom: {p:?}"
+    );
+    assert!(
+        p[1].1 < 0.75 * p[0].1,
+        "the boom does not lower the passing share: {p:?}"
+    );
+    // The no-boom variant has no boom: its load metric is empty, the boom's is not.
+    let line = s1.lines().nth(2).unwrap();
+    assert!(
+        line.split(',')
+            .nth(4)
+            .unwrap()
+            .parse::<f64>()
+            .unwrap()
+            .abs()
+            > 0.0
+    );
+    assert!(std::fs::read_to_string(one.join("report.md"))
+        .unwrap()
+        .contains("| boom_0 | completed |"));
+    assert!(one.join("passed.png").exists());
+    // The plan's commands run a variant alone.
+    let commands = std::fs::read_to_string(one.join("commands.txt")).unwrap();
+    assert_eq!(commands.lines().count(), 2);
+    assert!(commands.contains("oilsph run") && commands.contains("variants/boom_0/case.toml"));
+
+    // A rerun skips the finished variants: their outputs are untouched.
+    let stamp = |d: &Path| {
+        std::fs::metadata(d.join("runs/boom_0/run.json"))
+            .unwrap()
+            .modified()
+            .unwrap()
+    };
+    let before = stamp(&two);
+    let o = run(&[
+        "study",
+        "run",
+        file.to_str().unwrap(),
+        "--out",
+        two.to_str().unwrap(),
+        "--jobs",
+        "2",
+        "--quiet",
+        "--no-pictures",
+    ]);
+    assert!(o.status.success());
+    assert_eq!(stamp(&two), before, "a finished variant ran again");
+}
+
+#[test]
+fn a_bad_variant_is_refused_before_anything_runs() {
+    let dir = scratch("study_bad");
+    let text = format!(
+        r#"
+base = "{}"
+set = ["resolution.dx=0.05", "time.end=0.05"]
+[[variants]]
+name = "fine"
+[[variants]]
+name = "negative_viscosity"
+set = ["physics.artificial_viscosity=-1.0"]
+"#,
+        case_path("dam_break_2d").display()
+    );
+    let file = study(&dir, &text);
+    let out = dir.join("out");
+    let o = run(&[
+        "study",
+        "run",
+        file.to_str().unwrap(),
+        "--out",
+        out.to_str().unwrap(),
+        "--quiet",
+    ]);
+    assert_eq!(o.status.code(), Some(2));
+    let err = String::from_utf8_lossy(&o.stderr);
+    for frag in [
+        "study.toml",
+        "negative_viscosity",
+        "physics.artificial_viscosity",
+        "fix",
+    ] {
+        assert!(err.contains(frag), "{frag} missing in: {err}");
+    }
+    assert!(!out.join("runs").exists(), "a variant ran");
+    // An unknown key, and a metric reference that names no metric.
+    for (variant, frag) in [
+        ("set = [\"physics.viscosity_typo=1.0\"]", "viscosity_typo"),
+        ("reference = { nothing = 1.0 }", "nothing"),
+    ] {
+        let text = format!(
+            "base = \"{}\"\n[[variants]]\nname = \"v\"\n{variant}\n",
+            case_path("dam_break_2d").display()
+        );
+        let file = study(&dir, &text);
+        let o = run(&[
+            "study",
+            "plan",
+            file.to_str().unwrap(),
+            "--out",
+            out.to_str().unwrap(),
+        ]);
+        assert_eq!(o.status.code(), Some(2));
+        let err = String::from_utf8_lossy(&o.stderr);
+        assert!(err.contains(frag) && err.contains("fix"), "{err}");
+    }
+}
+
+#[test]
+fn a_variant_that_goes_unstable_does_not_stop_the_others() {
+    let dir = scratch("study_unstable");
+    let text = format!(
+        r#"
+base = "{}"
+set = ["resolution.dx=0.05", "time.end=0.05", "output.interval=0.01"]
+[[variants]]
+name = "blows_up"
+set = ["time.dt_fixed=0.01"]
+[[variants]]
+name = "fine"
+[[metrics]]
+name = "ke"
+file = "diagnostics.csv"
+column = "kinetic_energy"
+"#,
+        case_path("dam_break_2d").display()
+    );
+    let file = study(&dir, &text);
+    let out = dir.join("out");
+    let o = run(&[
+        "study",
+        "run",
+        file.to_str().unwrap(),
+        "--out",
+        out.to_str().unwrap(),
+        "--quiet",
+        "--no-pictures",
+    ]);
+    assert_eq!(
+        o.status.code(),
+        Some(1),
+        "{}",
+        String::from_utf8_lossy(&o.stderr)
+    );
+    let summary = std::fs::read_to_string(out.join("summary.csv")).unwrap();
+    assert!(summary.contains("blows_up,unstable"), "{summary}");
+    assert!(summary.contains("fine,completed"), "{summary}");
+    let report = std::fs::read_to_string(out.join("report.md")).unwrap();
+    assert!(report.contains("Not completed") && report.contains("`blows_up`: unstable"));
+    assert!(out.join("runs/blows_up/unstable_last.vtu").exists());
+}
