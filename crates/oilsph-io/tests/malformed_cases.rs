@@ -157,6 +157,85 @@ points = [[0.0, 1.0], [0.0, 0.0], [1.0, 0.0], [1.0, 1.0]]
 end = 0.1
 "#;
 
+/// A valid case with a body (a disc in the water) and a monitor line; the body rows edit
+/// it through overrides.
+const BODY: &str = r#"
+name = "body"
+
+[domain]
+min = [-0.2, -0.2]
+max = [1.2, 1.2]
+
+[resolution]
+dx = 0.05
+
+[[phases]]
+name = "water"
+rho0 = 1000.0
+c0 = 20.0
+
+[[fluid]]
+shape = "rectangle"
+phase = "water"
+min = [0.0, 0.0]
+max = [1.0, 0.6]
+
+[[walls]]
+points = [[0.0, 1.0], [0.0, 0.0], [1.0, 0.0], [1.0, 1.0]]
+
+[[bodies]]
+name = "disc"
+shape = "circle"
+center = [0.5, 0.3]
+radius = 0.1
+
+[[bodies]]
+name = "boom"
+shape = "boom"
+position = [0.25]
+float_radius = 0.1
+skirt_length = 0.2
+skirt_thickness = 0.05
+
+[[monitors]]
+name = "line"
+kind = "line"
+x = 0.5
+
+[time]
+end = 0.1
+"#;
+
+/// The valid minimal case (VALID) with the given TOML appended: a `[[bodies]]` or
+/// `[[monitors]]` table.
+macro_rules! with {
+    ($extra:literal) => {
+        concat!(
+            r#"
+[domain]
+min = [-0.2, -0.2]
+max = [1.2, 1.2]
+[resolution]
+dx = 0.05
+[[phases]]
+name = "water"
+rho0 = 1000.0
+c0 = 20.0
+[[fluid]]
+shape = "rectangle"
+phase = "water"
+min = [0.0, 0.0]
+max = [1.0, 0.6]
+[[walls]]
+points = [[0.0, 1.0], [0.0, 0.0], [1.0, 0.0], [1.0, 1.0]]
+[time]
+end = 0.1
+"#,
+            $extra
+        )
+    };
+}
+
 /// Runs a row: the error must come from the expected stage and contain every fragment,
 /// the file name and "fix".
 fn check_row(name: &str, row: &Row) {
@@ -1269,6 +1348,186 @@ cfl = 1.5
         overrides: &["phases.0.rho0=-1.0"],
         stage: Stage::Validate,
         expect: &["phases[0].rho0", "positive"],
+    },
+
+    // ---- polygons and polylines the docs rule out
+    fluid_polygon_bow_tie: Row {
+        text: r#"
+[domain]
+min = [-0.1, -0.1]
+max = [1.1, 1.1]
+[resolution]
+dx = 0.05
+[[phases]]
+name = "water"
+rho0 = 1000.0
+c0 = 20.0
+[[fluid]]
+shape = "polygon"
+phase = "water"
+points = [[0.1, 0.1], [0.9, 0.4], [0.9, 0.1], [0.1, 0.4]]
+[time]
+end = 0.1
+"#,
+        overrides: &[],
+        stage: Stage::Validate,
+        expect: &["fluid[0].points", "crosses itself"],
+    },
+
+    wall_closed_with_two_points: Row {
+        text: VALID,
+        overrides: &["walls.0.points=[[0.0, 0.0], [1.0, 0.0]]", "walls.0.closed=true"],
+        stage: Stage::Validate,
+        expect: &["walls[0].closed", "at least 3"],
+    },
+
+    // ---- bodies
+    body_outside_the_domain: Row {
+        text: BODY,
+        overrides: &["bodies.0.center=[1.5, 0.3]"],
+        stage: Stage::Validate,
+        expect: &["bodies[0]", "\"disc\"", "outside the domain"],
+    },
+
+    body_cuts_through_the_bed: Row {
+        text: BODY,
+        overrides: &["bodies.0.center=[0.5, 0.05]"],
+        stage: Stage::Validate,
+        expect: &["bodies[0]", "cuts through the wall", "walls[0]"],
+    },
+
+    boom_skirt_pokes_through_the_bed: Row {
+        text: BODY,
+        overrides: &["bodies.1.skirt_length=0.6"],
+        stage: Stage::Validate,
+        expect: &["bodies[1]", "\"boom\"", "cuts through the wall", "skirt"],
+    },
+
+    bodies_overlap: Row {
+        text: BODY,
+        overrides: &["bodies.1.position=[0.45, 0.45]"],
+        stage: Stage::Validate,
+        expect: &["bodies[1]", "overlaps body \"disc\"", "bodies[0]"],
+    },
+
+    body_key_missing: Row {
+        text: with!("[[bodies]]\nname = \"disc\"\nshape = \"circle\"\ncenter = [0.5, 0.3]\n"),
+        overrides: &[],
+        stage: Stage::Validate,
+        expect: &["bodies[0].radius", "is missing", "center, radius"],
+    },
+
+    body_polygon_crosses_itself: Row {
+        text: with!("[[bodies]]\nname = \"bow\"\nshape = \"polygon\"\npoints = [[0.4, 0.2], [0.6, 0.4], [0.6, 0.2], [0.4, 0.4]]\n"),
+        overrides: &[],
+        stage: Stage::Validate,
+        expect: &["bodies[0].points", "crosses itself"],
+    },
+
+    monitor_zone_without_a_shape: Row {
+        text: with!("[[monitors]]\nname = \"zone\"\nkind = \"zone\"\n"),
+        overrides: &[],
+        stage: Stage::Validate,
+        expect: &["monitors[0].points", "points, or min and max"],
+    },
+
+    body_key_of_another_shape: Row {
+        text: BODY,
+        overrides: &["bodies.0.thickness=0.05"],
+        stage: Stage::Validate,
+        expect: &["bodies[0].thickness", "is not used by shape \"circle\""],
+    },
+
+    body_shape_unknown: Row {
+        text: BODY,
+        overrides: &["bodies.0.shape=\"sphere\""],
+        stage: Stage::Parse,
+        expect: &["bodies[0].shape", "unknown variant `sphere`", "boom"],
+    },
+
+    body_name_taken_by_a_wall: Row {
+        text: BODY,
+        overrides: &["bodies.0.name=\"wall0\""],
+        stage: Stage::Validate,
+        expect: &["bodies[0].name", "already used by walls[0].name"],
+    },
+
+    body_name_unusable: Row {
+        text: BODY,
+        overrides: &["bodies.0.name=\"my disc\""],
+        stage: Stage::Validate,
+        expect: &["bodies[0].name", "not a usable name"],
+    },
+
+    boom_skirt_angle_too_large: Row {
+        text: BODY,
+        overrides: &["bodies.1.skirt_angle=95.0"],
+        stage: Stage::Validate,
+        expect: &["bodies[1].skirt_angle", "between -90 and 90"],
+    },
+
+    boom_position_three_values: Row {
+        text: BODY,
+        overrides: &["bodies.1.position=[0.25, 0.6, 0.0]"],
+        stage: Stage::Validate,
+        expect: &["bodies[1].position", "[x, y] or [x]"],
+    },
+
+    tow_without_velocity: Row {
+        text: BODY,
+        overrides: &["bodies.0.motion={ kind = \"tow\", ramp = 1.0 }"],
+        stage: Stage::Validate,
+        expect: &["bodies[0].motion.velocity", "is missing"],
+    },
+
+    tow_with_a_pivot: Row {
+        text: BODY,
+        overrides: &["bodies.0.motion={ kind = \"tow\", velocity = [0.1, 0.0], pivot = [0.0, 0.0] }"],
+        stage: Stage::Validate,
+        expect: &["bodies[0].motion.pivot", "not used by a tow motion"],
+    },
+
+    rotation_without_a_signal: Row {
+        text: BODY,
+        overrides: &["bodies.0.motion={ kind = \"rotation\", pivot = [0.5, 0.3] }"],
+        stage: Stage::Validate,
+        expect: &["bodies[0].motion.amplitude", "angle signal"],
+    },
+
+    towed_body_leaves_the_domain: Row {
+        text: BODY,
+        overrides: &["bodies.0.motion={ kind = \"tow\", velocity = [10.0, 0.0] }"],
+        stage: Stage::Validate,
+        expect: &["bodies[0]", "sweeps, over the run,", "outside the domain"],
+    },
+
+    // ---- monitors
+    monitor_line_outside_the_domain: Row {
+        text: BODY,
+        overrides: &["monitors.0.x=2.0"],
+        stage: Stage::Validate,
+        expect: &["monitors[0].x", "outside the domain"],
+    },
+
+    monitor_unknown_phase: Row {
+        text: BODY,
+        overrides: &["monitors.0.phases=[\"oil\"]"],
+        stage: Stage::Validate,
+        expect: &["monitors[0].phases", "unknown phase \"oil\"", "water"],
+    },
+
+    monitor_key_of_another_kind: Row {
+        text: BODY,
+        overrides: &["monitors.0.quantile=0.05"],
+        stage: Stage::Validate,
+        expect: &["monitors[0].quantile", "not used by a line monitor"],
+    },
+
+    wavemaker_phase_of_a_solitary_wave: Row {
+        text: flume!("[wavemaker]\nwall = 0\nwave = \"solitary\"\nheight = 0.1\ndepth = 0.4\nphase = 90.0\n"),
+        overrides: &[],
+        stage: Stage::Validate,
+        expect: &["wavemaker.phase", "is not used by wave = \"solitary\""],
     },
 }
 

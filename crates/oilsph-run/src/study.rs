@@ -350,7 +350,13 @@ fn short_key(k: &str) -> &str {
 }
 
 /// A variant before it is resolved: name, case file, overrides, references, note.
-type Expanded = (String, PathBuf, Vec<String>, BTreeMap<String, f64>, Option<String>);
+type Expanded = (
+    String,
+    PathBuf,
+    Vec<String>,
+    BTreeMap<String, f64>,
+    Option<String>,
+);
 
 /// The variants of `spec`, grid expanded.
 fn expand(spec: &StudySpec, study_dir: &Path) -> Vec<Expanded> {

@@ -852,6 +852,15 @@ fn walls(case: &CaseSpec, params: &SphParams) -> Result<Vec<Wall>, CaseError> {
             "list the polyline vertices, e.g. points = [[0,1],[0,0],[4,0],[4,1]]",
         )?;
         check(
+            !w.closed || w.points.len() >= 3,
+            f("closed"),
+            format!(
+                "a closed wall needs at least 3 vertices, got {}",
+                w.points.len()
+            ),
+            "add vertices, or set closed = false for an open polyline",
+        )?;
+        check(
             (1..=8).contains(&w.layers),
             f("layers"),
             format!("must be between 1 and 8, got {}", w.layers),
@@ -1576,9 +1585,9 @@ fn region_shape(k: usize, reg: &RegionSpec) -> Result<RegionShape, CaseError> {
                 ),
                 "list the vertices in order, e.g. points = [[0,0],[1,0],[0,1]]",
             )?;
-            Ok(RegionShape::Polygon(
-                pts.iter().map(|c| vector(*c)).collect(),
-            ))
+            let v: Vec<Vector> = pts.iter().map(|c| vector(*c)).collect();
+            simple_polygon(&f("points"), &v)?;
+            Ok(RegionShape::Polygon(v))
         }
     }
 }
