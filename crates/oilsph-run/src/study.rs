@@ -21,7 +21,7 @@
 //! same plan on many machines: each line of `commands.txt` is independent.
 
 use crate::pictures::{render_run, RenderOptions};
-use crate::runner::{checkpoint_key, execute, Progress, RunOptions, Status};
+use crate::runner::{execute, Progress, RunOptions, Status};
 use anyhow::{anyhow, Context as _};
 use oilsph_core::monitors::Monitor;
 use oilsph_core::Simulation;
@@ -1235,10 +1235,4 @@ pub fn report(plan: &Plan, pictures: bool) -> anyhow::Result<PathBuf> {
     let path = dir.join("report.md");
     write_atomic(&path, md.as_bytes())?;
     Ok(path)
-}
-
-/// The key a completed variant's checkpoint is written for (to tell a changed plan).
-pub fn variant_key(v: &PlannedVariant) -> anyhow::Result<String> {
-    let case = case_file::load(&v.case_file, &[])?;
-    checkpoint_key(&case.spec)
 }

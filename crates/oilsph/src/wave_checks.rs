@@ -104,54 +104,23 @@ struct Flume {
     paddle_wall: usize,
 }
 
+/// The flume of `case`, from the resolved case: the still-water level, the ramp, gravity
+/// and the paddle as the simulation has them.
 fn flume_of(case: &CaseSpec) -> Result<Flume, String> {
-    let w = case
+    let resolved = oilsph_core::Case::resolve(case).map_err(|e| e.to_string())?;
+    let w = resolved
         .wavemaker
         .as_ref()
         .ok_or("the case has no [wavemaker]")?;
-    let wall = case
-        .walls
-        .get(w.wall)
-        .ok_or("the wavemaker wall does not exist")?;
-    let x_paddle = wall
-        .points
-        .iter()
-        .map(|p| p[0])
-        .fold(f64::INFINITY, f64::min);
-    let period = w.period.unwrap_or(f64::NAN);
-    let ramp = w.ramp.unwrap_or(match w.wave {
-        WaveKind::Regular | WaveKind::Cnoidal | WaveKind::StreamFunction => {
-            oilsph_core::case::flume::defaults::RAMP_PERIODS * period
-        }
-        _ => 0.0,
-    });
-    let still_level = case
-        .gauges
-        .as_ref()
-        .and_then(|g| g.still_level)
-        .unwrap_or_else(|| {
-            case.fluid
-                .iter()
-                .filter_map(|r| {
-                    r.max
-                        .map(|m| m[1])
-                        .or(r
-                            .points
-                            .as_ref()
-                            .map(|p| p.iter().map(|c| c[1]).fold(f64::NEG_INFINITY, f64::max)))
-                        .or(r.center.zip(r.radius).map(|(c, rad)| c[1] + rad))
-                })
-                .fold(f64::NEG_INFINITY, f64::max)
-        });
     Ok(Flume {
         wave: w.wave,
         height: w.height.unwrap_or(f64::NAN),
-        period,
+        period: w.period.unwrap_or(f64::NAN),
         depth: w.depth.unwrap_or(f64::NAN),
-        g: -case.physics.gravity[1],
-        x_paddle,
-        t_full: w.start + ramp,
-        still_level,
+        g: resolved.g_down().unwrap_or(f64::NAN),
+        x_paddle: w.paddle_x,
+        t_full: w.t_full,
+        still_level: resolved.still_level,
         paddle_wall: w.wall,
     })
 }

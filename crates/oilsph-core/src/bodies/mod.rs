@@ -383,17 +383,6 @@ impl Bodies {
         }
         n
     }
-
-    /// The thin plate of particle `i`, if it is in one.
-    #[inline(always)]
-    pub fn thin_of(&self, p: &Particles, i: usize) -> Option<&ThinPlate> {
-        let k = p.thin[i];
-        if k == NO_THIN {
-            None
-        } else {
-            self.thin.get(k as usize)
-        }
-    }
 }
 
 #[cfg(test)]

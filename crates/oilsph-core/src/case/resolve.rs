@@ -286,20 +286,10 @@ impl Case {
         Ok(case)
     }
 
-    /// The gravity vector (m/s²).
-    pub fn gravity(&self) -> Vector {
-        self.params.gravity
-    }
-
     /// |g| along −y (m/s²), or `None` if gravity is not along −y.
     pub fn g_down(&self) -> Option<Real> {
         let g = self.params.gravity;
         (g.x == 0.0 && g.y < 0.0).then_some(-g.y)
-    }
-
-    /// Number of bodies (walls and solids).
-    pub fn body_count(&self) -> usize {
-        self.walls.len() + self.solids.len()
     }
 
     /// The names of every body, in index order.
