@@ -259,3 +259,72 @@ fn a_dam_break_never_crosses_a_thin_plate() {
         );
     }
 }
+
+#[test]
+fn a_towed_disc_and_a_turning_plate_follow_their_motions_and_the_tow_feels_drag() {
+    let bodies = r#"
+[[bodies]]
+name = "towed"
+shape = "circle"
+center = [0.3, 0.3]
+radius = 0.06
+motion = { kind = "tow", velocity = [0.4, 0.0], ramp = 0.05 }
+
+[[bodies]]
+name = "flap"
+shape = "plate"
+from = [0.75, 0.1]
+to = [0.75, 0.45]
+thickness = 0.04
+motion = { kind = "rotation", pivot = [0.75, 0.1], amplitude = 10.0, period = 0.5, ramp = 0.1 }
+"#;
+    for model in MODELS {
+        let mut sim = tank(bodies, model);
+        let (k_tow, k_flap) = (
+            sim.bodies().index("towed").unwrap(),
+            sim.bodies().index("flap").unwrap(),
+        );
+        let mut drag = 0.0;
+        let mut n = 0;
+        while sim.time() < 0.3 {
+            sim.step().expect("stable");
+            let t = sim.time();
+            // Every body particle is where its motion puts its rest position.
+            let p = &sim.particles;
+            for i in 0..p.len() {
+                let b = p.body[i] as usize;
+                if p.kind[i] != Kind::Boundary || (b != k_tow && b != k_flap) {
+                    continue;
+                }
+                let oilsph_core::bodies::Motion::Prescribed(m) = &sim.bodies().list[b].motion
+                else {
+                    panic!("a prescribed body");
+                };
+                let want = m.pose(t).apply(p.home[i]);
+                assert!(
+                    (p.pos[i] - want).length() < 1e-12,
+                    "{model}: body {b} at t = {t}"
+                );
+            }
+            let st = sim.bodies().list[k_tow].state;
+            if t > 0.1 {
+                assert!(
+                    (st.velocity.x - 0.4).abs() < 1e-12,
+                    "{model}: tow speed {}",
+                    st.velocity.x
+                );
+                if sim.steps().is_multiple_of(10) {
+                    drag += sim.compute_loads().list[k_tow].load.force.x;
+                    n += 1;
+                }
+            }
+        }
+        let drag = drag / n as f64;
+        assert!(
+            drag < 0.0,
+            "{model}: the towed disc is pushed forward ({drag} N/m)"
+        );
+        let flap = sim.bodies().list[k_flap].state;
+        assert!(flap.angle.abs() > 0.0 && flap.angle.abs() <= 10f64.to_radians() + 1e-12);
+    }
+}
