@@ -251,6 +251,11 @@ pub struct RegionSpec {
     /// Polygon: vertices (m).
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub points: Option<Vec<Coords>>,
+    /// Time (s) at which the region's fluid is released: until then its lattice points
+    /// hold the fluid of the region around it, then the fluid inside the shape becomes
+    /// this phase (an oil plume released into established waves).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub release: Option<Real>,
 }
 
 impl RegionSpec {

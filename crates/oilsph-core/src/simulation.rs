@@ -391,6 +391,8 @@ pub struct Simulation {
     gauges: Option<Gauges>,
     /// One line per wavemaker, damping zone, gauge set, body and monitor, for `oilsph check`.
     pub summary: Vec<String>,
+    /// For every fluid region released during the run: its index and whether it has been.
+    releases: Vec<(usize, bool)>,
 }
 
 impl Simulation {
@@ -436,8 +438,51 @@ impl Simulation {
             damping: case.damping.clone(),
             gauges: case.gauges.clone(),
             summary: case.summary.clone(),
+            releases: (0..case.regions.len())
+                .filter(|&k| case.regions[k].release.is_some())
+                .map(|k| (k, false))
+                .collect(),
             case,
         })
+    }
+
+    /// Releases the fluid regions whose time has come: every fluid particle inside such a
+    /// region's shape that is not of its phase becomes its phase, keeping its volume, its
+    /// pressure and its velocity (ρ' = EOS'⁻¹(P), m' = ρ' m/ρ; the integrator's saved
+    /// density is scaled by ρ'/ρ). Returns the number of particles released.
+    fn release_regions(&mut self) -> usize {
+        let mut n = 0;
+        for (k, done) in &mut self.releases {
+            let region = &self.case.regions[*k];
+            if *done || region.release.is_some_and(|t| self.time < t) {
+                continue;
+            }
+            *done = true;
+            let phases = &self.system.params.phases;
+            let eos = &phases[region.phase as usize].eos;
+            let p = &mut self.particles;
+            for i in 0..p.len() {
+                if p.kind[i] != Kind::Fluid
+                    || p.phase[i] == region.phase
+                    || !region.shape.contains(p.pos[i])
+                {
+                    continue;
+                }
+                let old = &phases[p.phase[i] as usize].eos;
+                let pressure = old.pressure(p.rho[i]);
+                let rho = eos.density(pressure);
+                let ratio = rho / p.rho[i];
+                p.mass[i] *= ratio;
+                p.rho_n[i] *= ratio;
+                p.rho[i] = rho;
+                p.phase[i] = region.phase;
+                n += 1;
+            }
+        }
+        if n > 0 {
+            rates::update_pressure(&mut self.particles, &self.system.params);
+        }
+        n
     }
 
     /// Simulated time (s).
@@ -486,6 +531,9 @@ impl Simulation {
         self.time += report.dt;
         self.last = Some(report);
         flume::damping::apply(&self.damping, &mut self.particles, report.dt);
+        if !self.releases.is_empty() {
+            self.release_regions();
+        }
         let dt_first = *self.dt_first.get_or_insert(report.dt);
         let floor = dt_first * self.dt_collapse_ratio;
         // Written so that a NaN Δt also counts as a collapse.
@@ -576,6 +624,9 @@ impl Simulation {
         }
         self.particles = c.particles;
         self.time = c.time;
+        for (k, done) in &mut self.releases {
+            *done = self.case.regions[*k].release.is_some_and(|t| c.time >= t);
+        }
         // Moving bodies' plates and states at the checkpoint's time.
         self.system.bodies.apply(c.time, &mut self.particles);
         self.integrator.steps = c.steps;

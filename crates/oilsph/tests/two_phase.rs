@@ -219,3 +219,101 @@ fn oil_plume_rises_by_the_paper_law_at_low_resolution() {
     );
     assert!(asym < 0.02 * r, "the plume drifted sideways by {asym:.3} m");
 }
+
+/// A disc of oil released at t = 0.05 s into a still tank: water until then, then oil with
+/// the same volume and pressure, and a run resumed across the release continues bit for
+/// bit.
+#[test]
+fn a_region_released_later_turns_into_its_phase_at_its_time() {
+    let text = r#"
+[domain]
+min = [-0.2, -0.2]
+max = [1.2, 1.2]
+[resolution]
+dx = 0.025
+h_factor = 2.0
+[[phases]]
+name = "water"
+rho0 = 1000.0
+c0 = 20.0
+[[phases]]
+name = "oil"
+rho0 = 800.0
+[[fluid]]
+shape = "rectangle"
+phase = "water"
+min = [0.0, 0.0]
+max = [1.0, 0.6]
+[[fluid]]
+shape = "circle"
+phase = "oil"
+center = [0.5, 0.3]
+radius = 0.1
+release = 0.05
+[[walls]]
+points = [[0.0, 1.0], [0.0, 0.0], [1.0, 0.0], [1.0, 1.0]]
+layers = 4
+[[monitors]]
+name = "line"
+kind = "line"
+x = 0.5
+[time]
+end = 0.2
+integrator = "verlet"
+"#;
+    let case = oilsph_io::case_file::parse(text, std::path::Path::new("release.toml"), &[])
+        .expect("parses");
+    let mut sim = case.simulation().expect("validates");
+    let oil = |s: &oilsph_core::Simulation| {
+        (0..s.particles.len())
+            .filter(|&i| s.particles.kind[i] == Kind::Fluid && s.particles.phase[i] == 1)
+            .count()
+    };
+    let fluid = sim.fluid_count();
+    assert_eq!(oil(&sim), 0, "no oil before the release");
+    // Columns: water past, water flux, oil past, oil flux.
+    assert!(sim.monitor_values()[2].is_nan(), "no oil mass: no share");
+    let mut checkpoint = None;
+    while sim.time() < 0.05 {
+        sim.step().expect("stable");
+        if sim.time() > 0.03 && checkpoint.is_none() {
+            checkpoint = Some(sim.checkpoint());
+        }
+    }
+    // Released: about the disc's area in particles, with 0.8 of the water's mass and the
+    // same pressure.
+    let n = oil(&sim);
+    let lattice = std::f64::consts::PI * 0.01 / (0.025 * 0.025);
+    assert!(
+        (n as f64 - lattice).abs() < 0.1 * lattice,
+        "{n} of {lattice:.0}"
+    );
+    assert_eq!(sim.fluid_count(), fluid);
+    let p = &sim.particles;
+    for i in 0..p.len() {
+        if p.kind[i] == Kind::Fluid && p.phase[i] == 1 {
+            let vol = p.mass[i] / p.rho[i];
+            assert!((vol / (0.025 * 0.025) - 1.0).abs() < 0.02, "volume {vol}");
+            assert!((p.rho[i] / 800.0 - 1.0).abs() < 0.01);
+        }
+    }
+    let share = sim.monitor_values()[2];
+    assert!(
+        (share - 0.5).abs() < 0.1,
+        "the disc straddles the line: {share}"
+    );
+    while sim.time() < 0.1 {
+        sim.step().expect("stable");
+    }
+    let mut resumed = case.simulation().unwrap();
+    resumed.restore(checkpoint.unwrap()).unwrap();
+    while resumed.time() < 0.1 {
+        resumed.step().expect("stable");
+    }
+    assert_eq!(resumed.time(), sim.time());
+    assert_eq!(
+        resumed.particles.pos, sim.particles.pos,
+        "resume across the release"
+    );
+    assert_eq!(resumed.particles.phase, sim.particles.phase);
+}

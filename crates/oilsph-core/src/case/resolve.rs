@@ -79,6 +79,8 @@ pub struct Region {
     pub shape: RegionShape,
     /// Phase index.
     pub phase: u8,
+    /// Release time (s): until then the region holds the fluid of the regions around it.
+    pub release: Option<Real>,
 }
 
 /// A wall polyline, resolved.
@@ -774,6 +776,14 @@ fn regions(
     for (k, reg) in case.fluid.iter().enumerate() {
         let phase = phase_index(&params.phases, reg.phase(), format!("fluid[{k}].phase"))?;
         let shape = region_shape(k, reg)?;
+        if let Some(t) = reg.release {
+            check(
+                t.is_finite() && t >= 0.0,
+                format!("fluid[{k}].release"),
+                format!("must be a non-negative time in s, got {t}"),
+                "give the time at which the region's fluid is released, e.g. release = 8.0",
+            )?;
+        }
         let (lo, hi) = shape.bounds();
         if !(inside(lo) && inside(hi)) {
             return Err(CaseError::new(
@@ -782,7 +792,12 @@ fn regions(
                 "move the region inside the domain or enlarge domain.min/domain.max",
             ));
         }
-        out.push(Region { shape, phase });
+        out.push(Region {
+            shape,
+            phase,
+            // Released at t = 0 is there from the start.
+            release: reg.release.filter(|&t| t > 0.0),
+        });
     }
     Ok(out)
 }
@@ -792,6 +807,7 @@ fn regions(
 fn lattice_top(regions: &[Region], dx: Real) -> Real {
     regions
         .iter()
+        .filter(|r| r.release.is_none())
         .map(|r| {
             let (_, hi) = r.shape.bounds();
             (hi.y / dx - 0.5).ceil() * dx

@@ -101,13 +101,28 @@ fn fill_lattice(case: &Case) -> Result<Vec<(Vector, usize)>, CaseError> {
     for iy in imin[1]..imax[1] {
         for ix in imin[0]..imax[0] {
             let p = Vector::new((ix as Real + 0.5) * dx, (iy as Real + 0.5) * dx);
-            // The last region containing the point wins.
-            if let Some(k) = (0..case.regions.len())
-                .rev()
-                .find(|&k| case.regions[k].shape.contains(p))
-            {
-                count[k] += 1;
+            // The last region containing the point wins; a region released later counts
+            // for the release, and its points hold the last region around them that is
+            // there from the start.
+            let inside = |k: &usize| case.regions[*k].shape.contains(p);
+            let Some(k) = (0..case.regions.len()).rev().find(inside) else {
+                continue;
+            };
+            count[k] += 1;
+            if case.regions[k].release.is_none() {
                 pts.push((p, k));
+            } else if let Some(a) = (0..k)
+                .rev()
+                .filter(|&j| case.regions[j].release.is_none())
+                .find(inside)
+            {
+                pts.push((p, a));
+            } else {
+                return Err(CaseError::new(
+                    format!("fluid[{k}].release"),
+                    format!("the released region holds the point {p}, which no region present from the start holds"),
+                    "put the released region inside the fluid it is released into (an earlier [[fluid]] region)",
+                ));
             }
         }
     }
