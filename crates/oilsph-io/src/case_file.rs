@@ -10,12 +10,12 @@ use std::path::{Path, PathBuf};
 #[non_exhaustive]
 pub enum CaseFileError {
     /// The file could not be read.
-    #[error("{path}: cannot read the case file: {source}\n  fix: check the path")]
+    #[error("{path}: cannot read the case file: {error}\n  fix: check the path")]
     Read {
         /// File.
         path: PathBuf,
         /// Cause.
-        source: std::io::Error,
+        error: std::io::Error,
     },
     /// The file is not valid TOML.
     #[error("{path}: TOML syntax error: {message}\n  fix: correct the syntax at the place shown")]
@@ -87,9 +87,9 @@ impl LoadedCase {
 /// Reads `path`, applies `overrides` (`KEY=VALUE`, KEY a dotted path, VALUE a TOML value or
 /// a bare string) and deserialises the case.
 pub fn load(path: &Path, overrides: &[String]) -> Result<LoadedCase, CaseFileError> {
-    let text = std::fs::read_to_string(path).map_err(|source| CaseFileError::Read {
+    let text = std::fs::read_to_string(path).map_err(|error| CaseFileError::Read {
         path: path.to_path_buf(),
-        source,
+        error,
     })?;
     parse(&text, path, overrides)
 }

@@ -26,12 +26,12 @@ use std::path::{Path, PathBuf};
 #[non_exhaustive]
 pub enum OutputError {
     /// File system error.
-    #[error("{path}: {source}")]
+    #[error("{path}: {error}")]
     Io {
         /// File.
         path: PathBuf,
         /// Cause.
-        source: std::io::Error,
+        error: std::io::Error,
     },
     /// VTK writer error.
     #[error(transparent)]
@@ -50,9 +50,9 @@ pub enum OutputError {
 }
 
 fn io_err(path: &Path) -> impl FnOnce(std::io::Error) -> OutputError + '_ {
-    move |source| OutputError::Io {
+    move |error| OutputError::Io {
         path: path.to_path_buf(),
-        source,
+        error,
     }
 }
 
@@ -322,6 +322,15 @@ struct CheckpointFile {
 /// Reads the checkpoint in `dir`, checking that it was written for `case_json`.
 pub fn read_checkpoint(dir: &Path, case_json: &str) -> Result<Checkpoint, OutputError> {
     let path = dir.join(CHECKPOINT_FILE);
+    if !path.exists() {
+        return Err(OutputError::Checkpoint {
+            message: format!(
+                "there is no checkpoint to resume from in {} (a run writes one at every snapshot and when interrupted); fix: run without --resume, or give the --out folder of the interrupted run",
+                dir.display()
+            ),
+            path,
+        });
+    }
     let bytes = std::fs::read(&path).map_err(io_err(&path))?;
     let file: CheckpointFile =
         bincode::deserialize(&bytes).map_err(|e| OutputError::Checkpoint {

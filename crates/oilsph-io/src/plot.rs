@@ -105,12 +105,12 @@ pub enum PlotError {
         message: String,
     },
     /// Writing the file failed.
-    #[error("{}: cannot write the PNG file: {source}", path.display())]
+    #[error("{}: cannot write the PNG file: {error}", path.display())]
     Io {
         /// Target file.
         path: PathBuf,
         /// Cause.
-        source: std::io::Error,
+        error: std::io::Error,
     },
 }
 
@@ -239,9 +239,9 @@ fn legend_corner(spec: &PlotSpec, xr: (f64, f64), yr: (f64, f64)) -> SeriesLabel
 /// Draws `spec` and writes it to `path` as a PNG (RGB, 8 bits) atomically.
 pub fn write_png(path: &Path, spec: &PlotSpec) -> Result<(), PlotError> {
     let bytes = render_png(path, spec)?;
-    write_atomic(path, &bytes).map_err(|source| PlotError::Io {
+    write_atomic(path, &bytes).map_err(|error| PlotError::Io {
         path: path.to_path_buf(),
-        source,
+        error,
     })
 }
 

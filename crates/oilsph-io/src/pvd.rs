@@ -27,13 +27,12 @@ use crate::atomic::write_atomic;
 #[derive(Debug, thiserror::Error)]
 pub enum PvdError {
     /// Reading or writing the file failed.
-    #[error("{}: {source}", path.display())]
+    #[error("{}: {error}", path.display())]
     Io {
         /// The `.pvd` file.
         path: PathBuf,
         /// The underlying error.
-        #[source]
-        source: std::io::Error,
+        error: std::io::Error,
     },
     /// The file is not a `.pvd` collection this parser understands.
     #[error("{}:{line}: {message}", path.display())]
@@ -142,9 +141,9 @@ impl PvdSeries {
                 time: *time,
             });
         }
-        write_atomic(path, self.to_xml_string().as_bytes()).map_err(|source| PvdError::Io {
+        write_atomic(path, self.to_xml_string().as_bytes()).map_err(|error| PvdError::Io {
             path: path.to_path_buf(),
-            source,
+            error,
         })
     }
 
@@ -158,9 +157,9 @@ impl PvdSeries {
     /// [`PvdError::Io`] if the file cannot be read, [`PvdError::Parse`] if it is not a
     /// collection or a `DataSet` element lacks or has a malformed `timestep` or `file`.
     pub fn read(path: &Path) -> Result<Self, PvdError> {
-        let text = std::fs::read_to_string(path).map_err(|source| PvdError::Io {
+        let text = std::fs::read_to_string(path).map_err(|error| PvdError::Io {
             path: path.to_path_buf(),
-            source,
+            error,
         })?;
         Self::parse(&text).map_err(|(line, message)| PvdError::Parse {
             path: path.to_path_buf(),

@@ -91,12 +91,12 @@ pub enum RenderError {
         message: String,
     },
     /// Writing the file failed.
-    #[error("{}: cannot write: {source}", path.display())]
+    #[error("{}: cannot write: {error}", path.display())]
     Io {
         /// Target file.
         path: PathBuf,
         /// Cause.
-        source: std::io::Error,
+        error: std::io::Error,
     },
 }
 
@@ -381,9 +381,9 @@ pub fn write_png(path: &Path, image: &Image) -> Result<(), RenderError> {
         writer.write_image_data(&image.rgb).map_err(enc_err)?;
         writer.finish().map_err(enc_err)?;
     }
-    write_atomic(path, &out).map_err(|source| RenderError::Io {
+    write_atomic(path, &out).map_err(|error| RenderError::Io {
         path: path.to_path_buf(),
-        source,
+        error,
     })
 }
 
@@ -416,9 +416,9 @@ pub fn write_gif(path: &Path, frames: &[Image], delay: u16) -> Result<(), Render
             e.write_frame(&fr).map_err(|x| enc(x.to_string()))?;
         }
     }
-    write_atomic(path, &out).map_err(|source| RenderError::Io {
+    write_atomic(path, &out).map_err(|error| RenderError::Io {
         path: path.to_path_buf(),
-        source,
+        error,
     })
 }
 

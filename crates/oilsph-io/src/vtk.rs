@@ -188,13 +188,12 @@ pub enum VtkError {
         message: String,
     },
     /// Writing the file failed.
-    #[error("{}: cannot write VTU file: {source}", path.display())]
+    #[error("{}: cannot write VTU file: {error}", path.display())]
     Io {
         /// The target file.
         path: PathBuf,
         /// The underlying error.
-        #[source]
-        source: std::io::Error,
+        error: std::io::Error,
     },
 }
 
@@ -217,9 +216,9 @@ pub fn write_vtu(
     fields: &[PointField<'_>],
 ) -> Result<(), VtkError> {
     let bytes = encode_vtu(path, points, fields)?;
-    write_atomic(path, &bytes).map_err(|source| VtkError::Io {
+    write_atomic(path, &bytes).map_err(|error| VtkError::Io {
         path: path.to_path_buf(),
-        source,
+        error,
     })
 }
 

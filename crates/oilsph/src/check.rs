@@ -1,7 +1,7 @@
 //! `oilsph check`: validate a case and print what a run would do.
 
 use crate::cli::CaseArgs;
-use crate::EXIT_OK;
+use crate::{EXIT_FAILED, EXIT_INPUT, EXIT_OK};
 use oilsph_core::particles::Kind;
 use std::time::Instant;
 
@@ -57,6 +57,13 @@ pub(crate) fn run(args: &CaseArgs) -> i32 {
     let dt = sim.estimate_dt();
     let end = sim.case.time.end;
     let steps = (end / dt).ceil();
+    if !(dt.is_finite() && dt > 0.0 && steps.is_finite() && steps <= 1e11) {
+        eprintln!(
+            "error: {}: the time step would be {dt:e} s ({steps} steps to t = {end} s), which no run can take; fix: check c0, rho0, time.cfl and time.dt_fixed",
+            case.path.display()
+        );
+        return EXIT_INPUT;
+    }
     // Time a few real steps to estimate the run time.
     let probe = 3;
     let t0 = Instant::now();
@@ -76,8 +83,12 @@ pub(crate) fn run(args: &CaseArgs) -> i32 {
             rayon::current_num_threads(),
             p.len() as f64 / per_step / 1e6
         );
+        EXIT_OK
     } else {
-        println!("warning: the case went unstable within {probe} steps");
+        eprintln!(
+            "error: {}: the case went unstable within {probe} steps; fix: reduce time.cfl, refine dx, or check the case geometry",
+            case.path.display()
+        );
+        EXIT_FAILED
     }
-    EXIT_OK
 }

@@ -223,6 +223,14 @@ impl Case {
     /// Validates `spec` and resolves every value.
     pub fn resolve(spec: &CaseSpec) -> Result<Case, CaseError> {
         let mut warnings = Vec::new();
+        if let Some(name) = &spec.name {
+            check(
+                valid_file_name(name),
+                "name",
+                format!("\"{}\" cannot name the output folder", name.escape_debug()),
+                "use letters, digits, _, - and . only (not starting with .), e.g. name = \"dam_break\"",
+            )?;
+        }
         let (dx, h) = resolution(spec)?;
         let (domain_min, domain_max) = domain(spec)?;
         let phases = phases(spec)?;
@@ -473,8 +481,18 @@ fn phases(case: &CaseSpec) -> Result<Vec<PhaseParams>, CaseError> {
             "add c0 (m/s) to at least one phase, about 10 times the largest expected flow speed; the other phases then share its stiffness B",
         ));
     };
-    for (ph, eos) in case.phases.iter().zip(eos_given) {
+    for (k, (ph, eos)) in case.phases.iter().zip(eos_given).enumerate() {
         let eos = eos.unwrap_or_else(|| Tait::from_stiffness(ph.rho0, b_match, ph.gamma));
+        // Each input may be finite while what they make is not (c0 = 1e200 squares to ∞).
+        let (b, c0) = (eos.b, eos.c0());
+        check(
+            finite_positive(b) && finite_positive(c0) && c0 < 1e6,
+            format!("phases[{k}].{}", if ph.b.is_some() { "b" } else { "c0" }),
+            format!(
+                "gives the stiffness B = {b:e} Pa and sound speed c0 = {c0:e} m/s, which are not usable (B must be finite, c0 below 1e6 m/s)"
+            ),
+            "give c0 about 10 times the largest expected flow speed, e.g. c0 = 20 * sqrt(g * depth)",
+        )?;
         phases.push(PhaseParams {
             name: ph.name.clone(),
             c0: eos.c0(),
@@ -658,6 +676,12 @@ fn time(case: &CaseSpec, params: &SphParams) -> Result<TimeSettings, CaseError> 
             "time.dt_fixed",
             format!("must be a positive time step in s, got {dt}"),
             "remove it for the variable time step",
+        )?;
+        check(
+            t.end / dt <= 1e11,
+            "time.dt_fixed",
+            format!("{dt} s makes {:e} steps to t = {} s", t.end / dt, t.end),
+            "remove it for the variable time step, or give a step a run can take",
         )?;
     }
     if let Some(dt) = t.dt_max {
@@ -909,6 +933,17 @@ fn name_walls(walls: &mut [Wall], case: &CaseSpec, wavemaker: Option<&Wavemaker>
             None => format!("wall{k}"),
         };
     }
+}
+
+/// True for a case name that is a plain file name: letters, digits, `_`, `-` and `.`, not
+/// starting with `.`, at most 100 characters.
+fn valid_file_name(name: &str) -> bool {
+    !name.is_empty()
+        && name.len() <= 100
+        && !name.starts_with('.')
+        && name
+            .chars()
+            .all(|c| c.is_ascii_alphanumeric() || "_-.".contains(c))
 }
 
 /// True for a name that can head a CSV column: letters, digits, `_` and `-`.
