@@ -4,8 +4,10 @@
 //! `diagnostics.csv` rows (with the bodies' loads), `monitors.csv` and `gauges.csv` rows,
 //! each at its interval from the resolved [`oilsph_core::Case`], and all of them at the
 //! end. A run that goes unstable keeps its outputs and writes the failing state as
-//! `unstable_last.vtu`; an interrupted run writes a snapshot and a checkpoint from which
-//! `resume` continues bit for bit.
+//! `unstable_last.vtu`; an interrupted run writes a checkpoint (and no extra output) from
+//! which `resume` continues bit for bit, leaving the same files as a run never interrupted.
+//! Checkpoints are also written on a wall-clock interval, so that a killed run loses at
+//! most that much.
 
 use anyhow::Context as _;
 use oilsph_core::particles::Kind;
@@ -80,6 +82,9 @@ pub struct RunOptions<'a> {
     pub progress: Option<&'a mut dyn Progress>,
     /// Print warnings and the closing line to stderr.
     pub echo: bool,
+    /// Also write a checkpoint when this many seconds of wall time have passed since the
+    /// last one (None: only at snapshots and on interruption).
+    pub checkpoint_every: Option<f64>,
 }
 
 /// The next output time after `t` (s) on the grid of interval `iv` (s).
@@ -136,6 +141,7 @@ pub fn execute(case: &LoadedCase, out: &Path, opts: RunOptions<'_>) -> anyhow::R
         interrupt,
         mut progress,
         echo,
+        checkpoint_every,
     } = opts;
     let mut sim = case.simulation()?;
     if echo {
@@ -179,6 +185,7 @@ pub fn execute(case: &LoadedCase, out: &Path, opts: RunOptions<'_>) -> anyhow::R
         p.start(t0, end);
     }
     let start = Instant::now();
+    let mut last_checkpoint = Instant::now();
     let start_steps = sim.steps();
     let mut status = Status::Completed;
     let mut unstable_state = None;
@@ -205,6 +212,11 @@ pub fn execute(case: &LoadedCase, out: &Path, opts: RunOptions<'_>) -> anyhow::R
         if snaps.due(t, end) {
             output.snapshot(&sim)?;
             output.checkpoint(&sim, &case_json)?;
+            last_checkpoint = Instant::now();
+        } else if checkpoint_every.is_some_and(|s| last_checkpoint.elapsed().as_secs_f64() >= s) {
+            output.flush()?;
+            output.checkpoint(&sim, &case_json)?;
+            last_checkpoint = Instant::now();
         }
         let done = sim.steps() - start_steps;
         if done.is_multiple_of(20) {
@@ -214,10 +226,9 @@ pub fn execute(case: &LoadedCase, out: &Path, opts: RunOptions<'_>) -> anyhow::R
             }
         }
         if interrupt.is_some_and(|f| f.load(Ordering::SeqCst)) {
-            output.diagnostics(&mut sim);
-            output.monitors(&sim);
-            output.gauges(&sim);
-            output.snapshot(&sim)?;
+            // The checkpoint alone: no extra snapshot or table row, so that the resumed
+            // run leaves the same files as one never interrupted.
+            output.flush()?;
             output.checkpoint(&sim, &case_json)?;
             status = Status::Interrupted;
             break;

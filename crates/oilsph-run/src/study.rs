@@ -827,6 +827,7 @@ fn run_variant(
             interrupt,
             progress: Some(&mut progress),
             echo: false,
+            checkpoint_every: Some(600.0),
         };
         let summary = execute(&case, &v.out, opts)?;
         Ok(match summary.status {

@@ -144,6 +144,9 @@ pub struct RunArgs {
     /// No progress bar.
     #[arg(long)]
     pub quiet: bool,
+    /// Also write a checkpoint every this many seconds of wall time (0: only at snapshots).
+    #[arg(long, default_value_t = 600.0, value_name = "SECONDS")]
+    pub checkpoint_every: f64,
 }
 
 /// Arguments of `oilsph bench`.

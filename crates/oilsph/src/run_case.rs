@@ -77,11 +77,16 @@ pub(crate) fn run(args: &RunArgs) -> i32 {
     let flag = interrupt_flag();
     flag.store(false, Ordering::SeqCst);
     let mut bar = Bar::new(!args.quiet);
+    if !(args.checkpoint_every.is_finite() && args.checkpoint_every >= 0.0) {
+        eprintln!("error: --checkpoint-every {}: must be a non-negative number of seconds; fix: e.g. --checkpoint-every 600", args.checkpoint_every);
+        return EXIT_INPUT;
+    }
     let opts = RunOptions {
         resume: args.resume,
         interrupt: Some(flag),
         progress: Some(&mut bar),
         echo: true,
+        checkpoint_every: (args.checkpoint_every > 0.0).then_some(args.checkpoint_every),
     };
     match execute(&case, &out, opts) {
         Ok(summary) => match &summary.status {

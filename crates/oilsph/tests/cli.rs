@@ -236,3 +236,72 @@ fn bench_prints_particle_steps_per_second() {
         assert!(text.contains(key), "{key} missing in {text}");
     }
 }
+
+/// SIGTERM (what a cluster scheduler sends) stops a run with a checkpoint and exit 130; the
+/// resumed run then leaves the same snapshots and diagnostics as a run never interrupted.
+#[test]
+fn issue_16_sigterm_checkpoints_and_the_resumed_run_leaves_the_same_files() {
+    let case = case_path("dam_break_2d");
+    let case = case.to_str().unwrap();
+    let full = scratch("sigterm_full");
+    let part = scratch("sigterm_part");
+    let common = [
+        "--quiet",
+        "--dx",
+        "0.02",
+        "--end-time",
+        "0.4",
+        "--set",
+        "output.interval=0.02",
+    ];
+    let mut args = vec!["run", case, "--out", full.to_str().unwrap()];
+    args.extend(common);
+    assert!(run(&args).status.success());
+    let mut args = vec!["run", case, "--out", part.to_str().unwrap()];
+    args.extend(common);
+    let mut child = oilsph().args(&args).spawn().expect("oilsph starts");
+    // Once it is well under way, terminate it.
+    let t0 = std::time::Instant::now();
+    while !part.join("snap_00003.vtu").exists() {
+        assert!(t0.elapsed().as_secs() < 60, "the run did not start");
+        std::thread::sleep(std::time::Duration::from_millis(20));
+    }
+    let kill = std::process::Command::new("kill")
+        .args(["-TERM", &child.id().to_string()])
+        .status()
+        .expect("kill runs");
+    assert!(kill.success());
+    let status = child.wait().unwrap();
+    let run_json = std::fs::read_to_string(part.join("run.json")).unwrap();
+    if status.code() == Some(0) {
+        // The run finished before the signal arrived: nothing to resume.
+        eprintln!("the run ended before SIGTERM; the test checked nothing");
+        return;
+    }
+    assert_eq!(status.code(), Some(130), "{run_json}");
+    assert!(
+        run_json.contains("\"status\": \"interrupted\""),
+        "{run_json}"
+    );
+    assert!(part.join("checkpoint.bin").exists());
+    let mut args = vec!["run", case, "--out", part.to_str().unwrap(), "--resume"];
+    args.extend(common);
+    let out = run(&args);
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let (a, b) = (snapshots(&full), snapshots(&part));
+    assert_eq!(a.len(), b.len(), "the snapshot series differ in length");
+    for (x, y) in a.iter().zip(&b) {
+        assert!(x == y, "{} differs after the interruption", x.0);
+    }
+    for f in ["diagnostics.csv", "snapshots.pvd"] {
+        assert_eq!(
+            std::fs::read(full.join(f)).unwrap(),
+            std::fs::read(part.join(f)).unwrap(),
+            "{f} differs after the interruption"
+        );
+    }
+}

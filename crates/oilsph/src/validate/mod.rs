@@ -418,6 +418,7 @@ pub fn run_shipped(
         interrupt: Some(run_case::interrupt_flag()),
         progress: Some(&mut bar),
         echo: ctx.progress,
+        checkpoint_every: None,
     };
     let summary = run_case::execute(&case, &out_dir, opts)
         .with_context(|| format!("running {stem} into {}", out_dir.display()))?;
