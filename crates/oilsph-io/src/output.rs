@@ -367,13 +367,7 @@ pub fn write_state(path: &Path, sim: &Simulation) -> Result<(), OutputError> {
     let body: Vec<i32> = p
         .body
         .iter()
-        .map(|&b| {
-            if b == oilsph_core::particles::NO_BODY {
-                -1
-            } else {
-                b as i32
-            }
-        })
+        .map(|&b| crate::state::body_index(b))
         .collect();
     let fields = [
         PointField::new("velocity", FieldData::vec3_f64(&vel)),

@@ -54,18 +54,17 @@ impl ParticleState {
             press: p.press.clone(),
             phase: p.phase.clone(),
             kind: p.kind.iter().map(|&k| k as u8).collect(),
-            body: p
-                .body
-                .iter()
-                .map(|&b| {
-                    if b == oilsph_core::particles::NO_BODY {
-                        -1
-                    } else {
-                        b as i32
-                    }
-                })
-                .collect(),
+            body: p.body.iter().map(|&b| body_index(b)).collect(),
         }
+    }
+}
+
+/// A particle's body index as written to snapshots: the index, or -1 for fluid.
+pub fn body_index(b: u16) -> i32 {
+    if b == oilsph_core::particles::NO_BODY {
+        -1
+    } else {
+        b as i32
     }
 }
 

@@ -242,12 +242,7 @@ impl Solid {
             } => plate_points(*from, *to, *thickness, dx, depth),
             Solid::Polygon { points } => {
                 let mut out = Vec::new();
-                let mut k = 0;
-                loop {
-                    let d = (k as Real + 0.5) * dx;
-                    if d > depth + 1e-9 * dx {
-                        break;
-                    }
+                for d in layer_depths(dx, depth) {
                     let off = offset_polyline(points, true, d, 1.0);
                     let layer: Vec<Vector> = discretise_polyline(&off, true, dx)
                         .into_iter()
@@ -257,7 +252,6 @@ impl Solid {
                         break;
                     }
                     out.extend(layer);
-                    k += 1;
                 }
                 dedupe(out, 0.5 * dx)
             }
@@ -321,12 +315,7 @@ fn plate_frame(from: Vector, to: Vector, p: Vector) -> (Real, Real, Real) {
 /// whose rings run out within the depth.
 fn circle_points(c: Vector, radius: Real, dx: Real, depth: Real) -> Vec<Vector> {
     let mut out = Vec::new();
-    let mut k = 0;
-    loop {
-        let d = (k as Real + 0.5) * dx;
-        if d > depth + 1e-9 * dx {
-            break;
-        }
+    for (k, d) in layer_depths(dx, depth).enumerate() {
         let r = radius - d;
         if r < 0.6 * dx {
             if r > -0.5 * dx {
@@ -340,9 +329,15 @@ fn circle_points(c: Vector, radius: Real, dx: Real, depth: Real) -> Vec<Vector> 
             let a = (j as Real + shift) * std::f64::consts::TAU / n as Real;
             out.push(c + Vector::new(a.cos(), a.sin()) * r);
         }
-        k += 1;
     }
     out
+}
+
+/// The depths (k + ½) dx (m) of the layers of boundary particles, down to `depth` (m).
+fn layer_depths(dx: Real, depth: Real) -> impl Iterator<Item = Real> {
+    (0..)
+        .map(move |k| (k as Real + 0.5) * dx)
+        .take_while(move |&d| d <= depth + 1e-9 * dx)
 }
 
 /// A plate filled with rows across and columns along, each of the whole number of
