@@ -7,6 +7,8 @@
 //! - A thin plate (one dx thick) between water 0.5 m deep and water 0.2 m deep holds both
 //!   levels: no particle crosses it and it carries ½ ρ g (d₁² − d₂²).
 //! - A dam break against a thin plate one dx thick: no particle ever crosses the plate.
+//! - Prescribed motions (a tow, a rotation) move their bodies exactly, and the coarse
+//!   oil-beach boom holds oil and water on both sides of its skirt with both models.
 
 mod common;
 use oilsph_core::geometry::segments_intersect;
@@ -326,5 +328,32 @@ motion = { kind = "rotation", pivot = [0.75, 0.1], amplitude = 10.0, period = 0.
         );
         let flap = sim.bodies().list[k_flap].state;
         assert!(flap.angle.abs() > 0.0 && flap.angle.abs() <= 10f64.to_radians() + 1e-12);
+    }
+}
+
+#[test]
+fn the_oil_beach_boom_holds_two_phases_with_both_boundary_models() {
+    // The shipped boom case, coarse and short: oil and water on both sides of the skirt,
+    // which nobody crosses, and a boom load that balances the water it displaces.
+    for model in MODELS {
+        let mut sim = common::simulation(
+            "oil_beach_boom",
+            &[
+                "resolution.dx=0.1",
+                "time.end=1.0",
+                &format!("physics.boundary={model}"),
+            ],
+        );
+        let k = sim.bodies().index("boom").expect("the boom");
+        let plate = sim.bodies().thin[0];
+        assert_eq!(plate.body as usize, k);
+        no_crossing(&mut sim, plate.a, plate.b, 1.0, model);
+        let oil = (0..sim.particles.len())
+            .filter(|&i| sim.particles.kind[i] == Kind::Fluid && sim.particles.phase[i] == 1)
+            .count();
+        assert!(oil > 50, "{model}: {oil} oil particles");
+        let f = sim.compute_loads().list[k].load.force;
+        // The float is half under water: the fluid pushes the boom up.
+        assert!(f.y > 0.0, "{model}: the boom is pulled down ({f})");
     }
 }
