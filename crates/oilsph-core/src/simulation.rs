@@ -139,13 +139,15 @@ impl SphSystem {
             ..
         } = self;
         let thin = &bodies.thin;
+        // With dynamic boundaries only the thin plates take their pressure from the fluid.
+        let only_thin = params.boundary != BoundaryModel::Adami;
         match kernel {
-            AnyKernel::Wendland(k) => {
-                wall_extrapolation::apply(k, params, grid, p, accel, thin, wall_buf, back);
-            }
-            AnyKernel::Cubic(k) => {
-                wall_extrapolation::apply(k, params, grid, p, accel, thin, wall_buf, back)
-            }
+            AnyKernel::Wendland(k) => wall_extrapolation::apply(
+                k, params, grid, p, accel, thin, only_thin, wall_buf, back,
+            ),
+            AnyKernel::Cubic(k) => wall_extrapolation::apply(
+                k, params, grid, p, accel, thin, only_thin, wall_buf, back,
+            ),
         }
     }
 
@@ -190,7 +192,7 @@ impl RateSystem for SphSystem {
         self.sort(p);
         rates::update_pressure(p, &self.params);
         self.mark_near_thin(p);
-        if self.params.boundary == BoundaryModel::Adami {
+        if self.params.boundary == BoundaryModel::Adami || !self.bodies.thin.is_empty() {
             self.extrapolate_wall_pressure(t, p);
         } else {
             self.back.clear();
@@ -224,7 +226,7 @@ impl RateSystem for SphSystem {
 
     fn constrain(&mut self, t: Real, p: &mut Particles) {
         self.bodies.apply(t, p);
-        self.bodies.keep_out_of_thin_plates(p);
+        self.bodies.keep_fluid_out(p);
         let phases = &self.params.phases;
         p.rho
             .par_iter_mut()
@@ -357,6 +359,8 @@ pub struct Checkpoint {
     pub bodies: Vec<BodyState>,
     /// Corrections of fluid particles out of each thin plate so far.
     pub thin_corrections: Vec<u64>,
+    /// Corrections of fluid particles out of each body so far.
+    pub body_corrections: Vec<u64>,
     /// Simulated time (s).
     pub time: Real,
     /// Steps taken.
@@ -603,6 +607,13 @@ impl Simulation {
                 .iter()
                 .map(|t| t.corrections)
                 .collect(),
+            body_corrections: self
+                .system
+                .bodies
+                .list
+                .iter()
+                .map(|b| b.corrections)
+                .collect(),
             time: self.time,
             steps: self.integrator.steps,
             dt_first: self.dt_first,
@@ -621,6 +632,9 @@ impl Simulation {
         self.system.bodies.restore_states(&c.bodies)?;
         for (t, &n) in self.system.bodies.thin.iter_mut().zip(&c.thin_corrections) {
             t.corrections = n;
+        }
+        for (b, &n) in self.system.bodies.list.iter_mut().zip(&c.body_corrections) {
+            b.corrections = n;
         }
         self.particles = c.particles;
         self.time = c.time;

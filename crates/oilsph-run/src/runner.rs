@@ -303,6 +303,7 @@ fn write_run_json(
                 "particles": b.particles,
                 "reference": [b.reference.x, b.reference.y],
                 "free_slip": b.free_slip,
+                "corrections": b.corrections,
                 "outlines": b.outlines.iter().map(|o| o.iter().map(|p| [p.x, p.y]).collect::<Vec<_>>()).collect::<Vec<_>>(),
             })
         })

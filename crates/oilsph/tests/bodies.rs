@@ -5,7 +5,8 @@
 //!   average once the start-up has passed) within 2%; the paddle at rest carries
 //!   ½ ρ g d² per unit width within 2%.
 //! - A thin plate (one dx thick) between water 0.5 m deep and water 0.2 m deep holds both
-//!   levels: no particle crosses it and it carries ½ ρ g (d₁² − d₂²).
+//!   levels: no particle crosses it, each side's water rests against its face, and it
+//!   carries ½ ρ g (d₁² − d₂²).
 //! - A dam break against a thin plate one dx thick: no particle ever crosses the plate.
 //! - Prescribed motions (a tow, a rotation) move their bodies exactly, and the coarse
 //!   oil-beach boom holds oil and water on both sides of its skirt with both models.
@@ -159,8 +160,9 @@ fn no_crossing(sim: &mut Simulation, a: Vector, b: Vector, t_end: f64, what: &st
 
 #[test]
 fn a_thin_plate_holds_two_water_levels_and_carries_their_difference() {
-    // Water 0.5 m deep left of a plate at x = 0.6 (one dx thick, up to 0.8 m), 0.2 m deep
-    // right of it.
+    // Water 0.5 m deep left of a plate at x = 0.61 (one dx thick, up to 0.8 m), 0.2 m deep
+    // right of it: the first water columns on its two sides are 2 dx apart, well within
+    // the kernel support, so the plate must hide them from each other.
     let text = |model: &str| {
         format!(
             r#"
@@ -170,6 +172,7 @@ min = [-0.2, -0.2]
 max = [1.4, 1.0]
 [resolution]
 dx = 0.02
+h_factor = 2.0                  # support 4 dx: the fluid on the two sides is 3 dx apart
 [[phases]]
 name = "water"
 rho0 = 1000.0
@@ -186,12 +189,12 @@ min = [0.6, 0.0]
 max = [1.2, 0.2]
 [[walls]]
 points = [[0.0, 0.9], [0.0, 0.0], [1.2, 0.0], [1.2, 0.9]]
-layers = 3
+layers = 4
 [[bodies]]
 name = "plate"
 shape = "plate"
-from = [0.6, 0.0]
-to = [0.6, 0.8]
+from = [0.61, 0.0]
+to = [0.61, 0.8]
 thickness = 0.02
 [physics]
 artificial_viscosity = 0.02
@@ -207,7 +210,7 @@ end = 0.6
             .simulation()
             .expect("validates");
         assert_eq!(sim.bodies().thin.len(), 1, "the plate is thin");
-        let (a, b) = (Vector::new(0.6, 0.0), Vector::new(0.6, 0.8));
+        let (a, b) = (Vector::new(0.61, 0.0), Vector::new(0.61, 0.8));
         no_crossing(&mut sim, a, b, 0.3, model);
         let f = mean_load(&mut sim, "plate", 0.3, 0.6);
         let want = 0.5 * RHO * G * (0.5f64.powi(2) - 0.2f64.powi(2));
@@ -218,8 +221,33 @@ end = 0.6
         );
         // Both levels held: the highest particle on the shallow side stays near 0.2 m.
         let p = &sim.particles;
+        // And each side's water rests against its face, where the lattice put it (dx/2):
+        // a plate that showed the shallow side the deep side's pressure would push that
+        // water away.
+        for band in 0..4 {
+            let (y0, y1) = (0.02 + 0.04 * band as f64, 0.06 + 0.04 * band as f64);
+            let gap = |left: bool| {
+                (0..p.len())
+                    .filter(|&i| {
+                        p.kind[i] == Kind::Fluid
+                            && p.pos[i].y >= y0
+                            && p.pos[i].y < y1
+                            && (p.pos[i].x < 0.61) == left
+                    })
+                    .map(|i| (p.pos[i].x - 0.61).abs() - 0.01)
+                    .fold(f64::INFINITY, f64::min)
+            };
+            for left in [true, false] {
+                let g = gap(left);
+                assert!(
+                    g < 1.5 * 0.02,
+                    "{model}: a gap of {g:.4} m between the {} face and its water at y = {y0}-{y1}",
+                    if left { "deep" } else { "shallow" }
+                );
+            }
+        }
         let top_right = (0..p.len())
-            .filter(|&i| p.kind[i] == Kind::Fluid && p.pos[i].x > 0.62)
+            .filter(|&i| p.kind[i] == Kind::Fluid && p.pos[i].x > 0.63)
             .map(|i| p.pos[i].y)
             .fold(f64::NEG_INFINITY, f64::max);
         assert!(

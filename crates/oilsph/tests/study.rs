@@ -38,7 +38,9 @@ fn a_coarse_table1_boom_lowers_the_share_and_jobs_do_not_change_it() {
         r#"
 name = "coarse_table1"
 base = "{}"
-set = ["resolution.dx=0.1", "time.end=2.0", "output.interval=0.5", "output.diagnostics_interval=0.1"]
+# Coarse and short; the plume starts 0.4 m upstream of the boom so that oil reaches the
+# line within 2 s.
+set = ["resolution.dx=0.1", "time.end=2.0", "output.interval=0.5", "output.diagnostics_interval=0.1", "fluid.1.center=[12.1, 1.25]"]
 
 [[variants]]
 name = "no_boom"

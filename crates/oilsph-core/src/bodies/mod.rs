@@ -26,13 +26,23 @@
 //!
 //! A plate one particle row thick cannot fill the kernel support of the fluid on either
 //! side, and the Wendland kernel's gradient vanishes at r = 0, so a fast fluid particle
-//! can squeeze through its row. The plates are therefore also kept impermeable by a
-//! constraint ([`Bodies::keep_out_of_thin_plates`], after every update of the state): a
-//! fluid particle found inside a thin plate is put back dx/2 outside the face it came
-//! through (the one its position at the start of the step lies beyond), where the lattice
-//! puts the fluid next to a wall, and loses its velocity into the plate. The number of such corrections is counted per plate
-//! (`ThinPlate::corrections`, in `run.json`), so that a run says how often the SPH
-//! boundary alone would not have held.
+//! can squeeze through its row; at the foot of such a plate standing on a wall, fluid
+//! pressed into the corner was drawn through the wall. Walls and thin plates are
+//! therefore also kept impermeable by a constraint ([`Bodies::keep_fluid_out`], after every
+//! update of the state): a fluid particle whose step crossed a wall polyline goes back to
+//! where the step started, and one found inside a thin plate is put back dx/2 outside the
+//! face it came through (the one its position at the start of the step lies beyond), where
+//! the lattice puts the fluid next to a wall; either loses its velocity into the wall. The
+//! corrections are counted per body and per plate (`run.json`), so that a run says how
+//! often the SPH boundary alone would not have held.
+//!
+//! A thin plate's particles take their pressure from the fluid on each side (Adami's
+//! extrapolation, whatever the case's boundary model), and that pressure force needs
+//! boundary particles through the whole kernel support: so the fluid on each side of a
+//! thin plate also sees the plate's rows continued behind the row farthest from it by
+//! virtual rows dx apart, with that row's pressure, density and velocity, up to as many
+//! rows as a wall has. From either side the plate then pushes as a full Adami wall. The
+//! loads include the virtual rows.
 //!
 //! The body state (pose and rates of its reference point) is stored with the body, so that
 //! bodies moved by the fluid can be advanced by the integrator and held in checkpoints.
@@ -42,7 +52,7 @@ pub mod motion;
 pub use motion::{AccelField, Motion, Path, Pose, Prescribed, Twist};
 
 use crate::math::{Real, Vector};
-use crate::particles::{Kind, Particles, NO_THIN};
+use crate::particles::{Kind, Particles};
 use rayon::prelude::*;
 use serde::{Deserialize, Serialize};
 
@@ -99,6 +109,9 @@ pub struct Body {
     pub particles: usize,
     /// Outlines at rest for drawing (m): closed polygons of a solid, the polyline of a wall.
     pub outlines: Vec<Vec<Vector>>,
+    /// Fluid particles kept from passing through the body so far (see
+    /// [`Bodies::keep_fluid_out`]).
+    pub corrections: u64,
 }
 
 /// A thin plate of a body: its mid-line at rest and now, and the unit normal now (the
@@ -120,6 +133,11 @@ pub struct ThinPlate {
     /// Where a fluid particle found inside the plate is put back: this far (m, dx/2)
     /// outside the face it came through, where the lattice puts the fluid next to a wall.
     pub gap: Real,
+    /// Rows of particles across the plate.
+    pub rows: u32,
+    /// The rows of boundary particles a wall needs to fill the kernel support; the fluid on
+    /// each side sees the plate's rows continued by virtual rows up to this many.
+    pub layers: u32,
     /// Fluid particles put back out of the plate so far (see the module documentation).
     pub corrections: u64,
 }
@@ -135,6 +153,30 @@ impl ThinPlate {
     #[inline]
     pub fn hides(&self, p: Vector, q: Vector) -> bool {
         crate::geometry::segments_intersect(p, q, self.a, self.b)
+    }
+
+    /// The virtual rows behind particle `rb` (m) of this plate as seen from fluid on the
+    /// `front` side: how many (none unless `rb` is in the row farthest from that side), and
+    /// the step (m) from one to the next, away from the fluid.
+    #[inline]
+    pub fn virtual_rows(&self, rb: Vector, front: bool, dx: Real) -> (u32, Vector) {
+        let extra = self.layers.saturating_sub(self.rows);
+        if extra == 0 {
+            return (0, Vector::ZERO);
+        }
+        let q = (rb - self.a).dot(self.normal);
+        let half = 0.5 * self.thickness;
+        let row = self.thickness / self.rows as Real;
+        let farthest = if front {
+            q < -half + row
+        } else {
+            q > half - row
+        };
+        if !farthest {
+            return (0, Vector::ZERO);
+        }
+        let away = if front { -self.normal } else { self.normal };
+        (extra, away * dx)
     }
 
     /// Distance (m) from `r` to the mid-line.
@@ -330,12 +372,28 @@ impl Bodies {
         Ok(())
     }
 
-    /// Puts every fluid particle of `p` found inside a thin plate back just outside it and
-    /// removes its velocity into the plate (the integrator's saved velocity too), counting
-    /// the corrections per plate. Each particle is treated on its own, so the result does
+    /// Keeps the fluid out of walls and thin plates: a fluid particle whose step crossed a
+    /// wall polyline goes back to where the step started, and one found inside a thin
+    /// plate back dx/2 outside the face it came through; either loses its velocity into
+    /// the wall or plate (the integrator's saved velocity too). The corrections are counted
+    /// per body and per thin plate. Each particle is treated on its own, so the result does
     /// not depend on the thread count. Returns the number of corrections.
-    pub fn keep_out_of_thin_plates(&mut self, p: &mut Particles) -> u64 {
-        if self.thin.is_empty() {
+    pub fn keep_fluid_out(&mut self, p: &mut Particles) -> u64 {
+        // The wall segments where the walls are now, with their bodies.
+        let mut segments: Vec<(usize, Vector, Vector)> = Vec::new();
+        for (k, b) in self.list.iter().enumerate() {
+            if b.kind != BodyKind::Wall {
+                continue;
+            }
+            let angle = Vector::from_angle(b.state.angle);
+            let now = |r0: Vector| b.state.position + angle.rotate(r0 - b.reference);
+            for line in &b.outlines {
+                for w in line.windows(2) {
+                    segments.push((k, now(w[0]), now(w[1])));
+                }
+            }
+        }
+        if segments.is_empty() && self.thin.is_empty() {
             return 0;
         }
         let plates = &self.thin;
@@ -348,7 +406,10 @@ impl Bodies {
             kind,
             ..
         } = p;
-        let hit: Vec<u16> = pos
+        // What stopped each particle: a wall's body, or a thin plate (offset by the bodies).
+        const NONE: usize = usize::MAX;
+        let n_bodies = list.len();
+        let hit: Vec<usize> = pos
             .par_iter_mut()
             .zip(vel.par_iter_mut())
             .zip(vel_n.par_iter_mut())
@@ -357,28 +418,50 @@ impl Bodies {
             .with_min_len(1024)
             .map(|((((r, v), v_prev), &r_before), &k)| {
                 if k != Kind::Fluid {
-                    return NO_THIN;
+                    return NONE;
                 }
-                for (t, plate) in plates.iter().enumerate() {
-                    let st = &list[plate.body as usize].state;
-                    let v_body = st.velocity + (*r - st.position).perp() * st.omega;
-                    if let Some((r_new, out)) = plate.exit(*r, r_before) {
-                        *r = r_new;
-                        for w in [v, v_prev] {
-                            let into = (*w - v_body).dot(out);
-                            if into < 0.0 {
-                                *w -= out * into;
-                            }
-                        }
-                        return t as u16;
+                let body_velocity = |b: usize, at: Vector| {
+                    let st = &list[b].state;
+                    st.velocity + (at - st.position).perp() * st.omega
+                };
+                let stop = |w: &mut Vector, out: Vector, v_body: Vector| {
+                    let into = (*w - v_body).dot(out);
+                    if into < 0.0 {
+                        *w -= out * into;
+                    }
+                };
+                for &(b, a, c) in &segments {
+                    if crate::geometry::segments_intersect(r_before, *r, a, c) {
+                        let n = (c - a).normalize_or_zero().perp();
+                        let out = if (r_before - a).dot(n) >= 0.0 { n } else { -n };
+                        *r = r_before;
+                        let v_body = body_velocity(b, *r);
+                        stop(v, out, v_body);
+                        stop(v_prev, out, v_body);
+                        return b;
                     }
                 }
-                NO_THIN
+                for (t, plate) in plates.iter().enumerate() {
+                    if let Some((r_new, out)) = plate.exit(*r, r_before) {
+                        *r = r_new;
+                        let v_body = body_velocity(plate.body as usize, *r);
+                        stop(v, out, v_body);
+                        stop(v_prev, out, v_body);
+                        return n_bodies + t;
+                    }
+                }
+                NONE
             })
             .collect();
         let mut n = 0;
-        for t in hit.into_iter().filter(|&t| t != NO_THIN) {
-            self.thin[t as usize].corrections += 1;
+        for h in hit.into_iter().filter(|&h| h != NONE) {
+            if h >= n_bodies {
+                let plate = &mut self.thin[h - n_bodies];
+                plate.corrections += 1;
+                self.list[plate.body as usize].corrections += 1;
+            } else {
+                self.list[h].corrections += 1;
+            }
             n += 1;
         }
         n
@@ -405,6 +488,7 @@ mod tests {
             free_slip: false,
             particles: 2,
             outlines: Vec::new(),
+            corrections: 0,
         }
     }
 

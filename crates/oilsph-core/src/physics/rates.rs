@@ -383,7 +383,8 @@ impl FluidSide {
 /// r_me − r_j (m), |dr|² = `r2` < the support squared: continuity, pressure and (unless
 /// `j`'s body is free-slip) viscosity, added to `acc` (m/s²), `drho` (kg/m³/s) and
 /// `max_visc` (m/s). A particle of a thin plate is seen with the pressure of `me`'s side
-/// (Adami walls; see [`crate::bodies`]). A wall never pulls the fluid towards itself: a
+/// and, if it is the plate's row farthest from `me`, with the virtual rows behind it (see
+/// [`crate::bodies`]). A wall never pulls the fluid towards itself: a
 /// fluid particle in tension meets the wall with P = 0 (as the wall's own pressure is
 /// floored at P_b), so that it does not stick to the wall and get drawn into it.
 #[allow(clippy::too_many_arguments)]
@@ -401,14 +402,20 @@ fn wall_pair<K: Kernel>(
     drho: &mut Real,
     max_visc: &mut Real,
 ) {
-    let (press_j, rho_j) = if p.thin[j] != NO_THIN
-        && !pre.back.is_empty()
-        && !pre.thin[p.thin[j] as usize].front(me.r)
-    {
-        pre.back[j]
+    let (press_j, rho_j, rows, step) = if p.thin[j] != NO_THIN && !pre.thin.is_empty() {
+        let plate = &pre.thin[p.thin[j] as usize];
+        let front = plate.front(me.r);
+        let (pr, rho) = if !front && !pre.back.is_empty() {
+            pre.back[j]
+        } else {
+            (p.press[j], p.rho[j])
+        };
+        let (n, step) = plate.virtual_rows(p.pos[j], front, params.dx);
+        (pr, rho, n, step)
     } else {
-        (p.press[j], p.rho[j])
+        (p.press[j], p.rho[j], 0, Vector::ZERO)
     };
+    let supp2 = kernel.support() * kernel.support();
     let h = params.h;
     let eta2 = params.eta2();
     let m_j = p.mass[j];
@@ -416,7 +423,18 @@ fn wall_pair<K: Kernel>(
     let pj = &params.phases[p.phase[j] as usize];
     let viscous = !params.is_free_slip(p.body[j]);
     let dv = me.v - p.vel[j];
-    {
+    // The particle itself, then the virtual rows behind it (of a thin plate).
+    for k in 0..=rows {
+        let (dr, r2) = if k == 0 {
+            (dr, r2)
+        } else {
+            // dr = r_me − r_j; the virtual row is at r_j + k step.
+            let d = dr - step * k as Real;
+            (d, d.length_squared())
+        };
+        if r2 >= supp2 {
+            break;
+        }
         let f = kernel.f(r2.sqrt());
         let vdotr = dv.dot(dr);
         *drho += if me.volume_form {
@@ -779,6 +797,60 @@ mod tests {
         for i in 0..p.len() {
             assert!(out.drho[i].abs() < 1e-9, "dρ/dt = {}", out.drho[i]);
             assert!((out.acc[i] - prm.gravity).length() < 1e-9);
+        }
+    }
+
+    /// Two fluid particles on either side of a thin plate do not see each other: with the
+    /// plate's mid-line between them their rates are what each would have alone.
+    #[test]
+    fn a_thin_plate_hides_the_fluid_across_it() {
+        let mut p = Particles::default();
+        for (x, rho) in [(-0.01, 1010.0), (0.01, 1000.0)] {
+            p.push(NewParticle {
+                pos: Vector::new(x, 0.0),
+                vel: Vector::new(-x * 10.0, 0.0),
+                rho,
+                mass: 0.1,
+                phase: 0,
+                kind: Kind::Fluid,
+                body: crate::particles::NO_BODY,
+            });
+        }
+        let prm = params(LaminarModel::Morris, 0.1);
+        let kernel = WendlandC2::new(prm.h);
+        let mut grid = CellGrid::new(Vector::splat(-0.1), Vector::splat(0.1), kernel.support());
+        let perm = grid.sort(&p.pos).to_vec();
+        p.reorder(&perm, &mut ParticleScratch::default());
+        update_pressure(&mut p, &prm);
+        let plate = crate::bodies::ThinPlate {
+            body: 0,
+            thickness: 0.005,
+            rest: (Vector::new(0.0, -1.0), Vector::new(0.0, 1.0)),
+            a: Vector::new(0.0, -1.0),
+            b: Vector::new(0.0, 1.0),
+            normal: Vector::new(-1.0, 0.0),
+            gap: 0.005,
+            rows: 1,
+            layers: 3,
+            corrections: 0,
+        };
+        let (mut open, mut hidden) = (Rates::default(), Rates::default());
+        compute(&kernel, &prm, &grid, &p, PrePass::default(), &mut open);
+        let near = [0u16, 0];
+        let thin = [plate];
+        let pre = PrePass {
+            near_thin: &near,
+            thin: &thin,
+            ..Default::default()
+        };
+        compute(&kernel, &prm, &grid, &p, pre, &mut hidden);
+        for i in 0..2 {
+            assert!(
+                open.acc[i].length() > 1.0 && open.drho[i].abs() > 1.0,
+                "they interact"
+            );
+            assert_eq!(hidden.acc[i], Vector::ZERO, "the plate hides them");
+            assert_eq!(hidden.drho[i], 0.0);
         }
     }
 

@@ -354,6 +354,7 @@ fn body(
         free_slip,
         particles,
         outlines,
+        corrections: 0,
     }
 }
 
@@ -404,6 +405,8 @@ fn add_solid(
             b: part.b,
             normal,
             gap: 0.5 * dx,
+            rows: ((part.thickness / dx).round() as u32).max(1),
+            layers: (support / dx - 1e-9).ceil() as u32,
             corrections: 0,
         });
         let plate = Solid::Plate {
