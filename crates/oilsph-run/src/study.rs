@@ -784,6 +784,49 @@ pub struct StudyRunOptions<'a> {
     pub interrupt: Option<&'a AtomicBool>,
     /// Progress of the study.
     pub progress: Option<&'a dyn StudyProgress>,
+    /// Name patterns (`*` for any run of characters) of the variants to run; empty for all.
+    pub only: &'a [String],
+}
+
+/// Whether `name` matches `pattern`, where `*` stands for any run of characters.
+pub fn matches(pattern: &str, name: &str) -> bool {
+    let parts: Vec<&str> = pattern.split('*').collect();
+    if parts.len() == 1 {
+        return pattern == name;
+    }
+    let (first, last) = (parts[0], parts[parts.len() - 1]);
+    if !name.starts_with(first) || name.len() < first.len() + last.len() {
+        return false;
+    }
+    let mut rest = &name[first.len()..];
+    for p in &parts[1..parts.len() - 1] {
+        match rest.find(p) {
+            Some(i) => rest = &rest[i + p.len()..],
+            None => return false,
+        }
+    }
+    rest.ends_with(last)
+}
+
+/// The indices of the variants of `plan` selected by `only` (all for none); an error names
+/// a pattern that matches no variant.
+pub fn select(plan: &Plan, only: &[String]) -> Result<Vec<usize>, StudyError> {
+    if only.is_empty() {
+        return Ok((0..plan.variants.len()).collect());
+    }
+    for p in only {
+        if !plan.variants.iter().any(|v| matches(p, &v.name)) {
+            return Err(StudyError {
+                file: plan.study_file.clone(),
+                place: "--only".into(),
+                message: format!("no variant of study {} is named like `{p}`", plan.name),
+                fix: "give names from `oilsph study plan`, with * for any characters".into(),
+            });
+        }
+    }
+    Ok((0..plan.variants.len())
+        .filter(|&k| only.iter().any(|p| matches(p, &plan.variants[k].name)))
+        .collect())
 }
 
 struct JobProgress<'a> {
@@ -851,10 +894,11 @@ fn run_variant(
     result
 }
 
-/// Runs every variant of `plan` that has not finished, `opts.jobs` at a time, and returns
-/// each variant's state, in plan order.
+/// Runs every selected variant of `plan` (see [`StudyRunOptions::only`]) that has not
+/// finished, `opts.jobs` at a time, and returns each variant's state, in plan order.
 pub fn run(plan: &Plan, opts: &StudyRunOptions<'_>) -> anyhow::Result<Vec<VariantState>> {
-    let jobs = opts.jobs.max(1).min(plan.variants.len().max(1));
+    let chosen = select(plan, opts.only)?;
+    let jobs = opts.jobs.max(1).min(chosen.len().max(1));
     let per_job = (opts.threads / jobs).max(1);
     let next = Mutex::new(0usize);
     let states: Mutex<Vec<Option<VariantState>>> = Mutex::new(vec![None; plan.variants.len()]);
@@ -865,7 +909,7 @@ pub fn run(plan: &Plan, opts: &StudyRunOptions<'_>) -> anyhow::Result<Vec<Varian
                 .num_threads(per_job)
                 .build()
                 .context("setting up the threads of a study job")?;
-            let (next, states) = (&next, &states);
+            let (next, states, chosen) = (&next, &states, &chosen);
             handles.push(scope.spawn(move || loop {
                 if opts.interrupt.is_some_and(|f| f.load(Ordering::SeqCst)) {
                     break;
@@ -876,9 +920,10 @@ pub fn run(plan: &Plan, opts: &StudyRunOptions<'_>) -> anyhow::Result<Vec<Varian
                     *n += 1;
                     k
                 };
-                let Some(v) = plan.variants.get(k) else {
+                let Some(&k) = chosen.get(k) else {
                     break;
                 };
+                let v = &plan.variants[k];
                 let state = std::panic::catch_unwind(std::panic::AssertUnwindSafe(|| {
                     pool.install(|| run_variant(v, opts.interrupt, opts.progress))
                 }))
@@ -1236,4 +1281,22 @@ pub fn report(plan: &Plan, pictures: bool) -> anyhow::Result<PathBuf> {
     let path = dir.join("report.md");
     write_atomic(&path, md.as_bytes())?;
     Ok(path)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::matches;
+
+    #[test]
+    fn name_patterns() {
+        assert!(matches("boom_0", "boom_0"));
+        assert!(!matches("boom_0", "boom_0_fine"));
+        assert!(matches("boom_0*", "boom_0_fine"));
+        assert!(matches("*fine", "boom_0_fine"));
+        assert!(!matches("*fine", "boom_0_fine2"));
+        assert!(matches("no*_x0*1", "no_boom_x0-1"));
+        assert!(!matches("ab*ba", "aba"));
+        assert!(matches("*", "anything"));
+        assert!(!matches("boom_m*", "boom_p30"));
+    }
 }

@@ -69,6 +69,11 @@ pub struct StudyRunArgs {
     /// No progress display.
     #[arg(long)]
     pub quiet: bool,
+    /// Run only the variants whose names match one of these comma-separated patterns
+    /// (`*` matches any run of characters), e.g. `--only 'no_boom*,boom_0*'`; the others are
+    /// left as they are. Splits a study among machines that share its folder.
+    #[arg(long, value_delimiter = ',')]
+    pub only: Vec<String>,
 }
 
 /// Arguments of `oilsph render`.

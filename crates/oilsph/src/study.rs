@@ -113,6 +113,13 @@ pub(crate) fn run(c: &StudyCommand) -> i32 {
                 Ok(p) => p,
                 Err(code) => return code,
             };
+            let chosen = match study::select(&p, &a.only) {
+                Ok(c) => c,
+                Err(e) => {
+                    eprintln!("error: {e}");
+                    return EXIT_INPUT;
+                }
+            };
             let flag = crate::run_case::interrupt_flag();
             flag.store(false, Ordering::SeqCst);
             let multi = if a.quiet {
@@ -120,7 +127,7 @@ pub(crate) fn run(c: &StudyCommand) -> i32 {
             } else {
                 MultiProgress::new()
             };
-            let total = multi.add(ProgressBar::new(p.variants.len() as u64));
+            let total = multi.add(ProgressBar::new(chosen.len() as u64));
             total.set_style(
                 ProgressStyle::with_template("{prefix} {pos}/{len} variants | {elapsed_precise}")
                     .expect("valid template"),
@@ -136,6 +143,7 @@ pub(crate) fn run(c: &StudyCommand) -> i32 {
                 threads: rayon::current_num_threads(),
                 interrupt: Some(flag),
                 progress: Some(&bars),
+                only: &a.only,
             };
             let states = match study::run(&p, &opts) {
                 Ok(s) => s,
@@ -162,14 +170,14 @@ pub(crate) fn run(c: &StudyCommand) -> i32 {
                 );
                 return EXIT_INTERRUPTED;
             }
-            let failed = states
+            let failed = chosen
                 .iter()
-                .filter(|s| **s != VariantState::Completed)
+                .filter(|&&k| states[k] != VariantState::Completed)
                 .count();
             if failed > 0 {
                 eprintln!(
-                    "{failed} of {} variants did not complete (see the report)",
-                    states.len()
+                    "{failed} of {} variants run did not complete (see the report)",
+                    chosen.len()
                 );
                 EXIT_FAILED
             } else if report.is_err() {

@@ -233,6 +233,33 @@ column = "kinetic_energy"
     );
     let file = study(&dir, &text);
     let out = dir.join("out");
+    // --only runs the variants named like its patterns and leaves the others alone.
+    let o = run(&[
+        "study",
+        "run",
+        file.to_str().unwrap(),
+        "--out",
+        out.to_str().unwrap(),
+        "--quiet",
+        "--no-pictures",
+        "--only",
+        "fi*",
+    ]);
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let summary = std::fs::read_to_string(out.join("summary.csv")).unwrap();
+    assert!(summary.contains("blows_up,not run"), "{summary}");
+    assert!(summary.contains("fine,completed"), "{summary}");
+    let o = run(&[
+        "study",
+        "run",
+        file.to_str().unwrap(),
+        "--out",
+        out.to_str().unwrap(),
+        "--only",
+        "nothing*",
+    ]);
+    assert_eq!(o.status.code(), Some(2));
+    assert!(String::from_utf8_lossy(&o.stderr).contains("--only"));
     let o = run(&[
         "study",
         "run",
