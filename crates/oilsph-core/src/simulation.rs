@@ -139,14 +139,12 @@ impl SphSystem {
             ..
         } = self;
         let thin = &bodies.thin;
-        // With dynamic boundaries only the thin plates take their pressure from the fluid.
-        let only_thin = params.boundary != BoundaryModel::Adami;
         match kernel {
             AnyKernel::Wendland(k) => wall_extrapolation::apply(
-                k, params, grid, p, accel, thin, only_thin, wall_buf, back,
+                k, params, grid, p, accel, thin, wall_buf, back,
             ),
             AnyKernel::Cubic(k) => wall_extrapolation::apply(
-                k, params, grid, p, accel, thin, only_thin, wall_buf, back,
+                k, params, grid, p, accel, thin, wall_buf, back,
             ),
         }
     }
@@ -192,7 +190,7 @@ impl RateSystem for SphSystem {
         self.sort(p);
         rates::update_pressure(p, &self.params);
         self.mark_near_thin(p);
-        if self.params.boundary == BoundaryModel::Adami || !self.bodies.thin.is_empty() {
+        if self.params.boundary == BoundaryModel::Adami {
             self.extrapolate_wall_pressure(t, p);
         } else {
             self.back.clear();

@@ -402,7 +402,7 @@ fn wall_pair<K: Kernel>(
     drho: &mut Real,
     max_visc: &mut Real,
 ) {
-    let (press_j, rho_j, rows, step) = if p.thin[j] != NO_THIN && !pre.thin.is_empty() {
+    let (press_j, rho_j, rows, step, plate) = if p.thin[j] != NO_THIN && !pre.thin.is_empty() {
         let plate = &pre.thin[p.thin[j] as usize];
         let front = plate.front(me.r);
         let (pr, rho) = if !front && !pre.back.is_empty() {
@@ -411,9 +411,9 @@ fn wall_pair<K: Kernel>(
             (p.press[j], p.rho[j])
         };
         let (n, step) = plate.virtual_rows(p.pos[j], front, params.dx);
-        (pr, rho, n, step)
+        (pr, rho, n, step, Some(plate))
     } else {
-        (p.press[j], p.rho[j], 0, Vector::ZERO)
+        (p.press[j], p.rho[j], 0, Vector::ZERO, None)
     };
     let supp2 = kernel.support() * kernel.support();
     let h = params.h;
@@ -428,7 +428,13 @@ fn wall_pair<K: Kernel>(
         let (dr, r2) = if k == 0 {
             (dr, r2)
         } else {
-            // dr = r_me − r_j; the virtual row is at r_j + k step.
+            // dr = r_me − r_j; the virtual row is at r_j + k step. It stands for the plate's
+            // body behind its face, so only where the plate hides it from me: not beyond the
+            // plate's ends, where the fluid round the tip is real.
+            let virtual_pos = p.pos[j] + step * k as Real;
+            if plate.is_some_and(|t| !t.hides(me.r, virtual_pos)) {
+                continue;
+            }
             let d = dr - step * k as Real;
             (d, d.length_squared())
         };

@@ -32,9 +32,12 @@
 //!   its particles sums the fluid on the side of the plate's normal and, apart, the fluid
 //!   on the other side, and the fluid on each side sees its own side's value (see
 //!   [`crate::bodies`]). One sum over both sides would give a skirt holding oil back the
-//!   mean of the two pressures, and no normal. Thin plates take their pressures this way
-//!   with dynamic boundaries too: one density evolved from both sides would push the
-//!   shallow side's water away by the deep side's pressure.
+//!   mean of the two pressures, and no normal. With dynamic boundaries a thin plate's
+//!   particles evolve their own density instead, like any wall's: taking their pressures
+//!   from the fluid as here, a one-row skirt did not stiffen when the fluid came close, the
+//!   fluid entered its tip, and the particles put back out of it drove a jet from the tip
+//!   that tripled the kinetic energy of the oil-beach case by t = 6 s
+//!   (`docs/oil-beach-study.md`).
 //!
 //! The wall particles' density is then not evolved by the continuity equation.
 
@@ -50,10 +53,8 @@ use rayon::prelude::*;
 /// `accel(i)` is the acceleration (m/s²) of boundary particle i. A particle of a thin plate
 /// (`Particles::thin`, an index into `thin`) takes one value from the fluid on each side:
 /// P and ρ from the side of the plate's normal, and `back[i]` = (P, ρ) from the other side
-/// (`back` is left empty when there is no thin plate). With `only_thin`, only the thin
-/// plates' particles are set (with dynamic boundaries, whose other boundary particles
-/// evolve their own density). Particles must be sorted by `grid`, and the fluid pressures
-/// current. `buf` is scratch storage.
+/// (`back` is left empty when there is no thin plate). Particles must be sorted by `grid`,
+/// and the fluid pressures current. `buf` is scratch storage.
 #[allow(clippy::too_many_arguments)]
 pub fn apply<K: Kernel>(
     kernel: &K,
@@ -62,7 +63,6 @@ pub fn apply<K: Kernel>(
     p: &mut Particles,
     accel: impl Fn(usize, &Particles) -> Vector + Sync,
     thin: &[ThinPlate],
-    only_thin: bool,
     buf: &mut Vec<[Real; 2]>,
     back: &mut Vec<(Real, Real)>,
 ) {
@@ -117,7 +117,7 @@ pub fn apply<K: Kernel>(
     };
     buf.clear();
     buf.par_extend((0..pr.len()).into_par_iter().with_min_len(256).map(|i| {
-        if pr.kind[i] == Kind::Fluid || (only_thin && pr.thin[i] == NO_THIN) {
+        if pr.kind[i] == Kind::Fluid {
             return [pr.press[i], pr.press[i]];
         }
         match pr.thin[i] {
@@ -139,7 +139,6 @@ pub fn apply<K: Kernel>(
         rho,
         kind,
         phase,
-        thin: in_thin,
         ..
     } = p;
     press
@@ -147,11 +146,10 @@ pub fn apply<K: Kernel>(
         .zip(rho.par_iter_mut())
         .zip(kind.par_iter())
         .zip(phase.par_iter())
-        .zip(in_thin.par_iter())
         .zip(buf.par_iter())
         .with_min_len(1024)
-        .for_each(|(((((pw, rw), k), &ph), &t), new)| {
-            if k.is_boundary() && !(only_thin && t == NO_THIN) {
+        .for_each(|((((pw, rw), k), &ph), new)| {
+            if k.is_boundary() {
                 *pw = new[0];
                 *rw = phases[ph as usize].eos.density(new[0] - p_b);
             }
@@ -246,7 +244,7 @@ mod tests {
         let perm = grid.sort(&p.pos);
         p.reorder(perm, &mut ParticleScratch::default());
         let (mut buf, mut back) = (Vec::new(), Vec::new());
-        apply(&k, prm, &grid, p, |_, _| a, &[], false, &mut buf, &mut back);
+        apply(&k, prm, &grid, p, |_, _| a, &[], &mut buf, &mut back);
     }
 
     /// Under a still column the bed takes the hydrostatic pressure of its own depth (the
