@@ -140,12 +140,12 @@ impl SphSystem {
         } = self;
         let thin = &bodies.thin;
         match kernel {
-            AnyKernel::Wendland(k) => wall_extrapolation::apply(
-                k, params, grid, p, accel, thin, wall_buf, back,
-            ),
-            AnyKernel::Cubic(k) => wall_extrapolation::apply(
-                k, params, grid, p, accel, thin, wall_buf, back,
-            ),
+            AnyKernel::Wendland(k) => {
+                wall_extrapolation::apply(k, params, grid, p, accel, thin, wall_buf, back)
+            }
+            AnyKernel::Cubic(k) => {
+                wall_extrapolation::apply(k, params, grid, p, accel, thin, wall_buf, back)
+            }
         }
     }
 
