@@ -85,7 +85,153 @@ pub struct RunOptions<'a> {
     /// Also write a checkpoint when this many seconds of wall time have passed since the
     /// last one (None: only at snapshots and on interruption).
     pub checkpoint_every: Option<f64>,
+    /// A new run into a folder that holds another run's outputs clears them first (without
+    /// it, such a folder is refused; see [`claim_folder`]).
+    pub overwrite: bool,
 }
+
+/// The lock file of a run's output folder, held while a run writes into it.
+pub const LOCK_FILE: &str = ".oilsph.lock";
+
+/// The output folder is locked for one run: removes its lock file when dropped.
+#[derive(Debug)]
+pub struct FolderLock {
+    path: PathBuf,
+}
+
+impl Drop for FolderLock {
+    fn drop(&mut self) {
+        let _ = std::fs::remove_file(&self.path);
+    }
+}
+
+fn host_name() -> String {
+    std::fs::read_to_string("/proc/sys/kernel/hostname")
+        .map(|s| s.trim().to_string())
+        .or_else(|_| std::env::var("HOSTNAME"))
+        .unwrap_or_else(|_| "unknown".into())
+}
+
+/// Whether process `pid` is alive on this machine (None where that cannot be told).
+fn alive(pid: u32) -> Option<bool> {
+    let proc_dir = Path::new("/proc");
+    proc_dir
+        .is_dir()
+        .then(|| proc_dir.join(pid.to_string()).exists())
+}
+
+/// Takes the lock of the output folder `out` (created if need be): refused while another
+/// live run holds it. A lock left by a process that is gone (killed) is taken over; one
+/// from another machine (a shared cluster folder) is refused, with the fix.
+pub fn lock_folder(out: &Path) -> anyhow::Result<FolderLock> {
+    std::fs::create_dir_all(out).with_context(|| format!("creating {}", out.display()))?;
+    let path = out.join(LOCK_FILE);
+    let me = format!("{} {}\n", std::process::id(), host_name());
+    for _ in 0..2 {
+        match std::fs::OpenOptions::new()
+            .write(true)
+            .create_new(true)
+            .open(&path)
+        {
+            Ok(mut f) => {
+                use std::io::Write as _;
+                f.write_all(me.as_bytes())
+                    .with_context(|| format!("writing {}", path.display()))?;
+                return Ok(FolderLock { path });
+            }
+            Err(e) if e.kind() == std::io::ErrorKind::AlreadyExists => {
+                let text = std::fs::read_to_string(&path).unwrap_or_default();
+                let mut it = text.split_whitespace();
+                let pid: Option<u32> = it.next().and_then(|p| p.parse().ok());
+                let host = it.next().unwrap_or("").to_string();
+                let here = host == host_name();
+                match (pid, here) {
+                    (Some(pid), true) if alive(pid) != Some(false) => anyhow::bail!(
+                        "{}: another oilsph run (process {pid}) is writing into this folder\n  \
+                         fix: wait for it to end, or give this run another --out",
+                        out.display()
+                    ),
+                    (Some(pid), false) => anyhow::bail!(
+                        "{}: a run on {host} (process {pid}) holds this folder's lock {LOCK_FILE}\n  \
+                         fix: wait for it to end, or delete {} if that run is gone",
+                        out.display(),
+                        path.display()
+                    ),
+                    // Its process is gone (or the file is unreadable): a stale lock.
+                    _ => {
+                        let _ = std::fs::remove_file(&path);
+                    }
+                }
+            }
+            Err(e) => {
+                return Err(e).with_context(|| format!("creating {}", path.display()));
+            }
+        }
+    }
+    anyhow::bail!(
+        "{}: could not take the folder's lock {LOCK_FILE}\n  fix: delete it if no run is writing there",
+        out.display()
+    )
+}
+
+/// Whether `name` is a file that a run writes into its folder.
+fn is_run_file(name: &str) -> bool {
+    use oilsph_io::output::{CHECKPOINT_FILE, DIAGNOSTICS_FILE, MONITORS_FILE, SERIES_FILE};
+    [
+        SERIES_FILE,
+        DIAGNOSTICS_FILE,
+        MONITORS_FILE,
+        CHECKPOINT_FILE,
+        oilsph_io::gauges::GAUGES_FILE,
+        RUN_FILE,
+        UNSTABLE_FILE,
+    ]
+    .contains(&name)
+        || (name.starts_with("snap_") && name.ends_with(".vtu"))
+}
+
+/// Makes `out` ready for a new run: refuses a folder that holds another run's outputs
+/// unless `overwrite`, which removes them (and only them: the run's files, its snapshots
+/// and the pictures of `oilsph render` in `frames/`; nothing else in the folder).
+pub fn claim_folder(out: &Path, overwrite: bool) -> anyhow::Result<()> {
+    let Ok(entries) = std::fs::read_dir(out) else {
+        return Ok(());
+    };
+    let used: Vec<PathBuf> = entries
+        .filter_map(Result::ok)
+        .filter(|e| is_run_file(&e.file_name().to_string_lossy()))
+        .map(|e| e.path())
+        .collect();
+    if used.is_empty() {
+        return Ok(());
+    }
+    if !overwrite {
+        anyhow::bail!(
+            "{}: the folder holds another run's outputs ({} files, e.g. {})\n  \
+             fix: --resume to continue that run, --overwrite to replace it, or another --out",
+            out.display(),
+            used.len(),
+            used[0]
+                .file_name()
+                .map(|n| n.to_string_lossy().into_owned())
+                .unwrap_or_default()
+        );
+    }
+    for f in used {
+        std::fs::remove_file(&f).with_context(|| format!("removing {}", f.display()))?;
+    }
+    let frames = out.join("frames");
+    if frames.is_dir() {
+        std::fs::remove_dir_all(&frames)
+            .with_context(|| format!("removing {}", frames.display()))?;
+    }
+    Ok(())
+}
+
+/// `run.json`: the run's metadata.
+pub const RUN_FILE: &str = "run.json";
+/// The failing state of an unstable run.
+pub const UNSTABLE_FILE: &str = "unstable_last.vtu";
 
 /// The next output time after `t` (s) on the grid of interval `iv` (s).
 fn next_after(t: f64, iv: f64) -> f64 {
@@ -142,8 +288,13 @@ pub fn execute(case: &LoadedCase, out: &Path, opts: RunOptions<'_>) -> anyhow::R
         mut progress,
         echo,
         checkpoint_every,
+        overwrite,
     } = opts;
     let mut sim = case.simulation()?;
+    let _lock = lock_folder(out)?;
+    if !resume {
+        claim_folder(out, overwrite)?;
+    }
     if echo {
         for w in &sim.warnings {
             eprintln!("warning: {w}");
@@ -195,7 +346,7 @@ pub fn execute(case: &LoadedCase, out: &Path, opts: RunOptions<'_>) -> anyhow::R
             output.monitors(&sim);
             output.gauges(&sim);
             output.flush()?;
-            unstable_state = Some(output.extra_snapshot(&sim, "unstable_last.vtu")?);
+            unstable_state = Some(output.extra_snapshot(&sim, UNSTABLE_FILE)?);
             status = Status::Unstable(e.to_string());
             break;
         }
@@ -342,7 +493,7 @@ fn write_run_json(
             "peak_memory_bytes": peak_memory_bytes(),
         },
     });
-    let path = out.join("run.json");
+    let path = out.join(RUN_FILE);
     write_atomic(&path, serde_json::to_string_pretty(&doc)?.as_bytes())
         .with_context(|| path.display().to_string())?;
     Ok(())

@@ -871,6 +871,8 @@ fn run_variant(
             progress: Some(&mut progress),
             echo: false,
             checkpoint_every: Some(600.0),
+            // The variant's folder is the study's: a changed or failed variant starts again.
+            overwrite: true,
         };
         let summary = execute(&case, &v.out, opts)?;
         Ok(match summary.status {

@@ -146,6 +146,10 @@ pub struct RunArgs {
     /// Resume from the checkpoint in the output folder.
     #[arg(long)]
     pub resume: bool,
+    /// Replace the outputs of an earlier run in the output folder (without it, a folder
+    /// that holds a run is refused: resume it or choose another --out).
+    #[arg(long, conflicts_with = "resume")]
+    pub overwrite: bool,
     /// No progress bar.
     #[arg(long)]
     pub quiet: bool,

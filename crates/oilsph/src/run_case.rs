@@ -87,6 +87,7 @@ pub(crate) fn run(args: &RunArgs) -> i32 {
         progress: Some(&mut bar),
         echo: true,
         checkpoint_every: (args.checkpoint_every > 0.0).then_some(args.checkpoint_every),
+        overwrite: args.overwrite,
     };
     match execute(&case, &out, opts) {
         Ok(summary) => match &summary.status {

@@ -305,3 +305,78 @@ fn issue_16_sigterm_checkpoints_and_the_resumed_run_leaves_the_same_files() {
         );
     }
 }
+
+/// A new run into a folder that holds another run is refused (exit 2) unless `--overwrite`,
+/// which clears that run's files (no stale snapshot is left beside the new ones) and
+/// nothing else.
+#[test]
+fn issue_16_a_used_output_folder_is_refused_unless_overwrite() {
+    let case = case_path("dam_break_2d");
+    let case = case.to_str().unwrap();
+    let dir = scratch("used_folder");
+    let d = dir.to_str().unwrap();
+    let mut args = vec!["run", case, "--quiet", "--out", d];
+    args.extend(SMALL);
+    assert!(run(&args).status.success());
+    let before = snapshots(&dir).len();
+    std::fs::write(dir.join("notes.txt"), "mine").unwrap();
+    let o = run(&args);
+    assert_eq!(o.status.code(), Some(2));
+    let err = String::from_utf8_lossy(&o.stderr);
+    assert!(
+        err.contains("another run") && err.contains("--overwrite"),
+        "{err}"
+    );
+    // --overwrite with fewer snapshots: the old later ones are gone.
+    let mut args = vec!["run", case, "--quiet", "--out", d, "--overwrite"];
+    args.extend([
+        "--dx",
+        "0.05",
+        "--end-time",
+        "0.02",
+        "--set",
+        "output.interval=0.01",
+    ]);
+    let o = run(&args);
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let after = snapshots(&dir).len();
+    assert!(after < before, "{after} snapshots after, {before} before");
+    assert_eq!(
+        std::fs::read_to_string(dir.join("notes.txt")).unwrap(),
+        "mine"
+    );
+    assert!(!dir.join(".oilsph.lock").exists(), "the lock is released");
+}
+
+/// A folder locked by a live run is refused; a lock left by a process that is gone is
+/// taken over.
+#[test]
+fn issue_16_a_locked_output_folder_is_refused_and_a_stale_lock_taken_over() {
+    let case = case_path("dam_break_2d");
+    let case = case.to_str().unwrap();
+    let dir = scratch("locked_folder");
+    let d = dir.to_str().unwrap();
+    let host = std::fs::read_to_string("/proc/sys/kernel/hostname")
+        .map(|s| s.trim().to_string())
+        .unwrap_or_else(|_| "unknown".into());
+    // This test's own process is alive: its lock holds.
+    std::fs::write(
+        dir.join(".oilsph.lock"),
+        format!("{} {host}\n", std::process::id()),
+    )
+    .unwrap();
+    let mut args = vec!["run", case, "--quiet", "--out", d];
+    args.extend(SMALL);
+    let o = run(&args);
+    assert_eq!(o.status.code(), Some(2));
+    let err = String::from_utf8_lossy(&o.stderr);
+    assert!(err.contains("another oilsph run"), "{err}");
+    assert!(!dir.join("run.json").exists(), "nothing was written");
+    if Path::new("/proc").is_dir() {
+        // A process number above Linux's largest: nobody holds it.
+        std::fs::write(dir.join(".oilsph.lock"), format!("4999999 {host}\n")).unwrap();
+        let o = run(&args);
+        assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+        assert!(!dir.join(".oilsph.lock").exists());
+    }
+}

@@ -419,6 +419,8 @@ pub fn run_shipped(
         progress: Some(&mut bar),
         echo: ctx.progress,
         checkpoint_every: None,
+        // A validation's folder is its own: a rerun replaces the last one.
+        overwrite: true,
     };
     let summary = run_case::execute(&case, &out_dir, opts)
         .with_context(|| format!("running {stem} into {}", out_dir.display()))?;
