@@ -10,7 +10,7 @@
 //! beach. Wave heights, crests, troughs and periods come from the zero-up-crossing analysis
 //! of [`oilsph_core::waves::analysis`].
 //!
-//! Targets (issue 4): regular waves at 2–4 wavelengths from the paddle, height within 10 %
+//! Targets: regular waves at 2–4 wavelengths from the paddle, height within 10 %
 //! of H, period within 2 %, wavelength within 5 % of linear theory; cnoidal waves, profile
 //! over a period, height within 10 %, crest and trough elevations within 15 % of first-order
 //! cnoidal theory; Ting & Kirby (1994) spilling breaker, shoaling growth, break point within

@@ -18,6 +18,19 @@ fn run(args: &[&str]) -> std::process::Output {
     oilsph().args(args).output().expect("oilsph runs")
 }
 
+/// `oilsph study run FILE --out OUT` with more arguments.
+fn study_run(file: &Path, out: &Path, more: &[&str]) -> std::process::Output {
+    let mut args = vec![
+        "study",
+        "run",
+        file.to_str().unwrap(),
+        "--out",
+        out.to_str().unwrap(),
+    ];
+    args.extend(more);
+    run(&args)
+}
+
 /// The `passed` column of a `summary.csv`, by variant.
 fn passed(summary: &str) -> Vec<(String, f64)> {
     summary
@@ -73,17 +86,7 @@ scale = 100.0
     let file = study(&dir, &text);
     let (one, two) = (dir.join("jobs1"), dir.join("jobs2"));
     for (out, jobs) in [(&one, "1"), (&two, "2")] {
-        let o = run(&[
-            "study",
-            "run",
-            file.to_str().unwrap(),
-            "--out",
-            out.to_str().unwrap(),
-            "--jobs",
-            jobs,
-            "--quiet",
-            "--no-pictures",
-        ]);
+        let o = study_run(&file, out, &["--jobs", jobs, "--quiet", "--no-pictures"]);
         assert!(
             o.status.success(),
             "jobs {jobs}: {}",
@@ -138,17 +141,7 @@ scale = 100.0
             .unwrap()
     };
     let before = stamp(&two);
-    let o = run(&[
-        "study",
-        "run",
-        file.to_str().unwrap(),
-        "--out",
-        two.to_str().unwrap(),
-        "--jobs",
-        "2",
-        "--quiet",
-        "--no-pictures",
-    ]);
+    let o = study_run(&file, &two, &["--jobs", "2", "--quiet", "--no-pictures"]);
     assert!(o.status.success());
     assert_eq!(stamp(&two), before, "a finished variant ran again");
 }
@@ -170,14 +163,7 @@ set = ["physics.artificial_viscosity=-1.0"]
     );
     let file = study(&dir, &text);
     let out = dir.join("out");
-    let o = run(&[
-        "study",
-        "run",
-        file.to_str().unwrap(),
-        "--out",
-        out.to_str().unwrap(),
-        "--quiet",
-    ]);
+    let o = study_run(&file, &out, &["--quiet"]);
     assert_eq!(o.status.code(), Some(2));
     let err = String::from_utf8_lossy(&o.stderr);
     for frag in [
@@ -234,41 +220,15 @@ column = "kinetic_energy"
     let file = study(&dir, &text);
     let out = dir.join("out");
     // --only runs the variants named like its patterns and leaves the others alone.
-    let o = run(&[
-        "study",
-        "run",
-        file.to_str().unwrap(),
-        "--out",
-        out.to_str().unwrap(),
-        "--quiet",
-        "--no-pictures",
-        "--only",
-        "fi*",
-    ]);
+    let o = study_run(&file, &out, &["--quiet", "--no-pictures", "--only", "fi*"]);
     assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
     let summary = std::fs::read_to_string(out.join("summary.csv")).unwrap();
     assert!(summary.contains("blows_up,not run"), "{summary}");
     assert!(summary.contains("fine,completed"), "{summary}");
-    let o = run(&[
-        "study",
-        "run",
-        file.to_str().unwrap(),
-        "--out",
-        out.to_str().unwrap(),
-        "--only",
-        "nothing*",
-    ]);
+    let o = study_run(&file, &out, &["--only", "nothing*"]);
     assert_eq!(o.status.code(), Some(2));
     assert!(String::from_utf8_lossy(&o.stderr).contains("--only"));
-    let o = run(&[
-        "study",
-        "run",
-        file.to_str().unwrap(),
-        "--out",
-        out.to_str().unwrap(),
-        "--quiet",
-        "--no-pictures",
-    ]);
+    let o = study_run(&file, &out, &["--quiet", "--no-pictures"]);
     assert_eq!(
         o.status.code(),
         Some(1),

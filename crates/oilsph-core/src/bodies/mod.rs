@@ -36,13 +36,14 @@
 //! corrections are counted per body and per plate (`run.json`), so that a run says how
 //! often the SPH boundary alone would not have held.
 //!
-//! A thin plate's particles take their pressure from the fluid on each side (Adami's
-//! extrapolation, whatever the case's boundary model), and that pressure force needs
-//! boundary particles through the whole kernel support: so the fluid on each side of a
-//! thin plate also sees the plate's rows continued behind the row farthest from it by
-//! virtual rows dx apart, with that row's pressure, density and velocity, up to as many
-//! rows as a wall has. From either side the plate then pushes as a full Adami wall. The
-//! loads include the virtual rows.
+//! A thin plate's particles take their pressure from the fluid on each side with Adami
+//! walls, and evolve their own density (one for both sides) with dynamic boundaries. The
+//! pressure force needs boundary particles through the whole kernel support: so the fluid
+//! on each side of a thin plate also sees the plate's rows continued behind the row
+//! farthest from it by virtual rows dx apart, with that row's pressure, density and
+//! velocity, up to as many rows as a wall has, wherever the plate hides them from it (not
+//! beyond its ends). From either side the plate then pushes as a full wall. The loads
+//! include the virtual rows.
 //!
 //! The body state (pose and rates of its reference point) is stored with the body, so that
 //! bodies moved by the fluid can be advanced by the integrator and held in checkpoints.
