@@ -339,6 +339,9 @@ pub struct PhysicsSpec {
     /// Shepard filter interval in steps (0 disables it).
     #[serde(default = "defaults::shepard_every")]
     pub shepard_every: u32,
+    /// Shepard-filter only the non-hydrostatic part of the density.
+    #[serde(default = "defaults::yes")]
+    pub shepard_hydrostatic: bool,
     /// Start from hydrostatic densities.
     #[serde(default = "defaults::yes")]
     pub hydrostatic_start: bool,
@@ -367,6 +370,7 @@ impl Default for PhysicsSpec {
             density_diffusion: DiffusionModel::None,
             density_diffusion_delta: defaults::DIFFUSION_DELTA,
             shepard_every: defaults::SHEPARD_EVERY,
+            shepard_hydrostatic: true,
             hydrostatic_start: true,
             continuity: None,
             surface_tension_model: SurfaceTensionModel::Morris,

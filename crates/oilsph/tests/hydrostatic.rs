@@ -191,3 +191,36 @@ fn still_adami_tank(text: &str) {
         "bed P {got} Pa, want {want} Pa"
     );
 }
+
+/// Issue 16: still water drifted away from hydrostatic (dP/dy 0.95 ρ0 g after 10 s, 0.76
+/// after 100 s at dx = 0.05 m) because the Shepard filter flattened the profile where the
+/// kernel is cut. `oilsph validate still_water --quick` (dx = 0.05 m, 20 s, dynamic and
+/// Adami walls) must pass: the plain filter gives 0.89 ρ0 g at 20 s and fails it.
+#[test]
+fn issue_16_still_water_stays_hydrostatic_with_the_default_shepard_filter() {
+    let dir = common::scratch("still_water_quick");
+    let out = common::oilsph()
+        .args(["validate", "still_water", "--quick", "--quiet", "--out"])
+        .arg(&dir)
+        .output()
+        .unwrap();
+    let stdout = String::from_utf8_lossy(&out.stdout);
+    let json: serde_json::Value = serde_json::from_str(
+        &std::fs::read_to_string(dir.join("metrics.json")).expect("metrics.json written"),
+    )
+    .unwrap();
+    let metrics = json["metrics"].as_array().unwrap();
+    for name in [
+        "dynamic_gradient",
+        "dynamic_bed_pressure",
+        "adami_gradient",
+        "adami_bed_pressure",
+    ] {
+        let m = metrics
+            .iter()
+            .find(|m| m["name"] == name)
+            .unwrap_or_else(|| panic!("{name} missing\n{stdout}"));
+        assert_eq!(m["pass"], true, "{name}: {m}\n{stdout}");
+    }
+    assert_eq!(out.status.code(), Some(0), "{stdout}");
+}

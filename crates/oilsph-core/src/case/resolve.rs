@@ -646,6 +646,7 @@ fn physics(
         diffusion: phys.density_diffusion,
         delta: phys.density_diffusion_delta,
         shepard_every: phys.shepard_every,
+        shepard_hydrostatic: phys.shepard_hydrostatic,
         phases,
         pairs,
         surface_tension,

@@ -136,6 +136,8 @@ pub struct SphParams {
     pub delta: Real,
     /// Apply the Shepard filter every this many steps (0: never).
     pub shepard_every: u32,
+    /// Filter only the non-hydrostatic part of the density ([`shepard`]).
+    pub shepard_hydrostatic: bool,
     /// Phase table.
     pub phases: Vec<PhaseParams>,
     /// Pair constants, `pairs[a * phases.len() + b]`; empty means no interface terms.
@@ -163,6 +165,7 @@ impl Default for SphParams {
             diffusion: DiffusionModel::None,
             delta: 0.1,
             shepard_every: 0,
+            shepard_hydrostatic: true,
             phases: Vec::new(),
             pairs: Vec::new(),
             surface_tension: None,

@@ -5,19 +5,47 @@
 //!
 //! sums over fluid particles of the same phase as i, i itself included. It leaves a uniform
 //! field unchanged and never mixes the densities of two phases.
+//!
+//! Under gravity the plain filter is not neutral for still water: where the kernel is cut
+//! (at the free surface, next to walls, at an interface) it averages over neighbours on
+//! one side only, and so raises the density of the top row and lowers that of the bottom
+//! row by a fraction of the hydrostatic difference over h. Applied every 30 steps this
+//! flattens the hydrostatic profile: still water 0.5 m deep lost 24% of its pressure
+//! gradient in 100 s (the top row carrying 2–3 times its load) and recovers it without the
+//! filter. The hydrostatic form (the default, `physics.shepard_hydrostatic`) filters the
+//! non-hydrostatic part of the density instead, as Fourtakas et al. (2019) do for density
+//! diffusion:
+//!
+//! ρ_i ← Σ_j (m_j/ρ_j) (ρ_j − ρ^H_ji) W_ij / Σ_j (m_j/ρ_j) W_ij,  ρ^H_ji = ρ0 g·(r_j − r_i)/c0²
+//!
+//! which leaves every hydrostatic field ρ = ρ_i + ρ^H_ji unchanged, wherever the kernel is
+//! cut, and is the plain filter without gravity (ρ0, c0 of the phase; g in m/s²).
 
 use crate::kernel::Kernel;
-use crate::math::Real;
+use crate::math::{Real, Vector};
+use crate::physics::density_diffusion::hydrostatic_difference;
+use crate::physics::PhaseParams;
 use crate::neighbours::CellGrid;
 use crate::particles::{Kind, Particles};
 use rayon::prelude::*;
 
+/// The hydrostatic correction of the filter: gravity and the phase table.
+#[derive(Clone, Copy, Debug)]
+pub struct Hydrostatic<'a> {
+    /// Gravity g (m/s²).
+    pub gravity: Vector,
+    /// The phases (ρ0 and c0 of each).
+    pub phases: &'a [PhaseParams],
+}
+
 /// Computes the filtered density of every fluid particle into `out` (boundary particles keep
-/// theirs). Particles must be sorted by `grid`.
+/// theirs): the plain filter with `hydrostatic = None`, else the hydrostatic form. Particles
+/// must be sorted by `grid`.
 pub fn filtered_density<K: Kernel>(
     kernel: &K,
     grid: &CellGrid,
     p: &Particles,
+    hydrostatic: Option<Hydrostatic>,
     out: &mut Vec<Real>,
 ) {
     let supp2 = kernel.support() * kernel.support();
@@ -28,6 +56,10 @@ pub fn filtered_density<K: Kernel>(
         }
         let phase = p.phase[i];
         let ri = p.pos[i];
+        let hydro = hydrostatic.and_then(|hs| {
+            let ph = hs.phases.get(phase as usize)?;
+            (hs.gravity != Vector::ZERO).then_some((hs.gravity, ph.eos.rho0, ph.c0))
+        });
         let mut num = 0.0;
         let mut den = 0.0;
         for range in grid.neighbour_ranges(i) {
@@ -40,8 +72,15 @@ pub fn filtered_density<K: Kernel>(
                     continue;
                 }
                 let w = kernel.w(r2.sqrt());
-                num += p.mass[j] * w;
-                den += p.mass[j] / p.rho[j] * w;
+                let vol_w = p.mass[j] / p.rho[j] * w;
+                num += match hydro {
+                    None => p.mass[j] * w,
+                    Some((g, rho0, c0)) => {
+                        let rho_h = hydrostatic_difference(rho0, g, ri - p.pos[j], c0);
+                        vol_w * (p.rho[j] - rho_h)
+                    }
+                };
+                den += vol_w;
             }
         }
         if den > 0.0 {
@@ -85,7 +124,7 @@ mod tests {
         let perm = grid.sort(&p.pos).to_vec();
         p.reorder(&perm, &mut ParticleScratch::default());
         let mut out = Vec::new();
-        filtered_density(&k, &grid, p, &mut out);
+        filtered_density(&k, &grid, p, None, &mut out);
         out
     }
 
@@ -99,6 +138,81 @@ mod tests {
             let want = if p.phase[i] == 0 { 1000.0 } else { 800.0 };
             assert!((out[i] - want).abs() < 1e-9, "{} vs {want}", out[i]);
         }
+    }
+
+    /// Water 0.2 m deep (20 × 20 particles, free surface on top, nothing below) at the
+    /// hydrostatic density of its row plus `spike` at (0.105, 0.105), filtered plainly or in
+    /// the hydrostatic form.
+    fn hydrostatic_column(hydrostatic: bool, spike: Real) -> (Particles, Vec<Real>) {
+        let (rho0, c0, g) = (1000.0, 20.0, Vector::new(0.0, -9.81));
+        let depth = 0.2;
+        let rho_h = |y: Real| rho0 + rho0 * 9.81 * (depth - y) / (c0 * c0);
+        let mut p = lattice(|_| rho0);
+        for i in 0..p.len() {
+            p.phase[i] = 0;
+            p.rho[i] = rho_h(p.pos[i].y);
+            if p.pos[i].distance(Vector::new(0.105, 0.105)) < 1e-6 {
+                p.rho[i] += spike;
+            }
+        }
+        let phases = [PhaseParams {
+            name: "water".into(),
+            eos: crate::eos::Tait::from_sound_speed(rho0, c0, 7.0),
+            c0,
+            mu: 0.0,
+        }];
+        let k = WendlandC2::new(0.013);
+        let mut grid = CellGrid::new(Vector::splat(-0.05), Vector::splat(0.3), k.support());
+        let perm = grid.sort(&p.pos).to_vec();
+        p.reorder(&perm, &mut ParticleScratch::default());
+        let hs = hydrostatic.then_some(Hydrostatic {
+            gravity: g,
+            phases: &phases,
+        });
+        let mut out = Vec::new();
+        filtered_density(&k, &grid, &p, hs, &mut out);
+        (p, out)
+    }
+
+    #[test]
+    fn hydrostatic_form_leaves_still_water_alone_where_the_kernel_is_cut() {
+        // The hydrostatic difference over one row is ρ0 g dx / c0² = 0.245 kg/m³.
+        let (p, out) = hydrostatic_column(true, 0.0);
+        for i in 0..p.len() {
+            assert!(
+                (out[i] - p.rho[i]).abs() < 1e-9,
+                "at {}: {} vs {}",
+                p.pos[i],
+                out[i],
+                p.rho[i]
+            );
+        }
+    }
+
+    #[test]
+    fn plain_filter_flattens_the_hydrostatic_profile_at_its_ends() {
+        // What the hydrostatic form exists for: the plain filter raises the top row (its
+        // neighbours all lie below, denser) and lowers the bottom row.
+        let (p, out) = hydrostatic_column(false, 0.0);
+        let row = |y: Real| {
+            let v: Vec<Real> = (0..p.len())
+                .filter(|&i| (p.pos[i].y - y).abs() < 1e-6)
+                .map(|i| out[i] - p.rho[i])
+                .collect();
+            v.iter().sum::<Real>() / v.len() as Real
+        };
+        let (top, bottom) = (row(0.195), row(0.005));
+        assert!(top > 0.05 && bottom < -0.05, "top {top}, bottom {bottom}");
+    }
+
+    #[test]
+    fn hydrostatic_form_still_smooths_a_spike() {
+        let (p, out) = hydrostatic_column(true, 100.0);
+        let centre = (0..p.len())
+            .find(|&i| p.pos[i].distance(Vector::new(0.105, 0.105)) < 1e-6)
+            .unwrap();
+        let excess = out[centre] - (p.rho[centre] - 100.0);
+        assert!(excess > 1.0 && excess < 50.0, "{excess}");
     }
 
     #[test]

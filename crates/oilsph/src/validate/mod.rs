@@ -20,6 +20,7 @@ pub mod oil_layer;
 mod report;
 pub mod rising_plume;
 pub mod static_drop;
+pub mod still_water;
 pub mod stats;
 
 pub mod waves;
@@ -245,6 +246,7 @@ pub fn registry() -> Vec<Entry> {
         hysing_tc1::ENTRY,
         rising_plume::ENTRY,
         static_drop::ENTRY,
+        still_water::ENTRY,
         oil_layer::ENTRY,
         waves::REGULAR,
         waves::CNOIDAL,
