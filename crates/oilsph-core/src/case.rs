@@ -15,12 +15,14 @@ use serde::{Deserialize, Serialize};
 
 pub mod bodies;
 pub mod flume;
+pub mod footprint;
 pub mod monitors;
 pub mod resolve;
 pub use bodies::{BodyShapeKind, BodySpec, MotionKind, MotionSpec};
 pub use flume::{
     DampingSpec, GaugeLineSpec, GaugesSpec, TableInterpolationSpec, WaveKind, WavemakerSpec,
 };
+pub use footprint::Footprint;
 pub use monitors::{MonitorKind, MonitorSpec};
 pub use resolve::{Case, CaseError};
 

@@ -198,10 +198,11 @@ pub fn resolve(
             MonitorKind::Zone => {
                 let polygon = match (&m.points, m.min, m.max) {
                     (Some(pts), None, None) => {
-                        check(
-                            pts.len() >= 3 && pts.iter().all(coords_finite),
-                            f("points"),
-                            format!("a zone needs at least 3 finite vertices, got {}", pts.len()),
+                        crate::case::resolve::vertices(
+                            &f("points"),
+                            pts,
+                            3,
+                            "a zone",
                             "list the vertices in order, e.g. points = [[0,0],[1,0],[1,1],[0,1]]",
                         )?;
                         let v: Vec<Vector> = pts.iter().map(|c| vector(*c)).collect();
@@ -209,8 +210,16 @@ pub fn resolve(
                         v
                     }
                     (None, Some(a), Some(b)) => {
+                        for (key, c) in [("min", a), ("max", b)] {
+                            check(
+                                coords_finite(&c),
+                                f(key),
+                                format!("must be finite coordinates in m, got {c:?}"),
+                                "give the lower and upper corners of the zone in m",
+                            )?;
+                        }
                         check(
-                            coords_finite(&a) && coords_finite(&b) && a[0] < b[0] && a[1] < b[1],
+                            a[0] < b[0] && a[1] < b[1],
                             f("min"),
                             format!("min {a:?} must be below max {b:?} in every direction"),
                             "give the lower and upper corners of the zone in m",

@@ -104,14 +104,15 @@ impl SphSystem {
     /// (Verlet) keep the filtered value.
     pub fn shepard_filter(&mut self, p: &mut Particles, buf: &mut Vec<Real>) {
         self.sort(p);
-        let hydrostatic = self.params.shepard_hydrostatic.then_some(shepard::Hydrostatic {
-            gravity: self.params.gravity,
-            phases: &self.params.phases,
-        });
+        let hydrostatic = self
+            .params
+            .shepard_hydrostatic
+            .then_some(shepard::Hydrostatic {
+                gravity: self.params.gravity,
+                phases: &self.params.phases,
+            });
         match &self.kernel {
-            AnyKernel::Wendland(k) => {
-                shepard::filtered_density(k, &self.grid, p, hydrostatic, buf)
-            }
+            AnyKernel::Wendland(k) => shepard::filtered_density(k, &self.grid, p, hydrostatic, buf),
             AnyKernel::Cubic(k) => shepard::filtered_density(k, &self.grid, p, hydrostatic, buf),
         }
         p.rho

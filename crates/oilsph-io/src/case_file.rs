@@ -1,7 +1,7 @@
 //! Reading case files: TOML text → table → command-line overrides → typed [`CaseSpec`] →
 //! validated [`Simulation`]. Every failure names the file, the key and the fix.
 
-use oilsph_core::case::WaveKind;
+use oilsph_core::case::{Case, CaseError, WaveKind};
 use oilsph_core::{CaseSpec, Simulation};
 use std::path::{Path, PathBuf};
 
@@ -9,6 +9,14 @@ use std::path::{Path, PathBuf};
 #[derive(Debug, thiserror::Error)]
 #[non_exhaustive]
 pub enum CaseFileError {
+    /// The file is not UTF-8 text.
+    #[error("{path}: is not a text file in UTF-8 (the first bad byte is at {offset})\n  fix: give the case file (TOML), saved as UTF-8 text")]
+    NotText {
+        /// File.
+        path: PathBuf,
+        /// Byte offset of the first invalid byte.
+        offset: usize,
+    },
     /// The file could not be read.
     #[error("{path}: cannot read the case file: {error}\n  fix: check the path")]
     Read {
@@ -73,23 +81,50 @@ pub struct LoadedCase {
 }
 
 impl LoadedCase {
-    /// Validates the case and sets the simulation up.
+    /// Validates the case and resolves every value.
+    pub fn resolve(&self) -> Result<Case, CaseFileError> {
+        Case::resolve(&self.spec).map_err(|e| self.field_error(e))
+    }
+
+    /// Validates the case, makes sure that it fits in the memory this machine has free
+    /// ([`crate::memory`]; nothing is allocated before) and sets the simulation up.
     pub fn simulation(&self) -> Result<Simulation, CaseFileError> {
-        Simulation::new(&self.spec).map_err(|e| CaseFileError::Field {
+        let case = self.resolve()?;
+        let available =
+            crate::memory::available().map_err(|(message, fix)| CaseFileError::Field {
+                path: self.path.clone(),
+                field: crate::memory::LIMIT_VAR.into(),
+                message,
+                fix,
+            })?;
+        if let Some((bytes, source)) = available {
+            case.footprint()
+                .check_memory(bytes, source.words())
+                .map_err(|e| self.field_error(e))?;
+        }
+        Simulation::from_case(case).map_err(|e| self.field_error(e))
+    }
+
+    fn field_error(&self, e: CaseError) -> CaseFileError {
+        CaseFileError::Field {
             path: self.path.clone(),
             field: e.field,
             message: e.message,
             fix: e.fix,
-        })
+        }
     }
 }
 
 /// Reads `path`, applies `overrides` (`KEY=VALUE`, KEY a dotted path, VALUE a TOML value or
 /// a bare string) and deserialises the case.
 pub fn load(path: &Path, overrides: &[String]) -> Result<LoadedCase, CaseFileError> {
-    let text = std::fs::read_to_string(path).map_err(|error| CaseFileError::Read {
+    let bytes = std::fs::read(path).map_err(|error| CaseFileError::Read {
         path: path.to_path_buf(),
         error,
+    })?;
+    let text = String::from_utf8(bytes).map_err(|e| CaseFileError::NotText {
+        path: path.to_path_buf(),
+        offset: e.utf8_error().valid_up_to(),
     })?;
     parse(&text, path, overrides)
 }
@@ -110,14 +145,15 @@ pub fn parse(text: &str, path: &Path, overrides: &[String]) -> Result<LoadedCase
             fix,
         })?;
     }
-    let spec: CaseSpec =
-        serde_path_to_error::deserialize(toml::Value::Table(table)).map_err(|e| {
+    let spec: CaseSpec = serde_path_to_error::deserialize(toml::Value::Table(table.clone()))
+        .map_err(|e| {
             let field = match e.path().to_string() {
                 p if p == "." => "(top level)".to_string(),
                 p => p,
             };
-            let message = e.inner().message().to_string();
-            let fix = fix_for(&message);
+            let raw = e.inner().message().to_string();
+            let fix = fix_for(&raw);
+            let message = reword(&raw, &table, e.path());
             CaseFileError::Field {
                 path: path.to_path_buf(),
                 field,
@@ -218,17 +254,158 @@ fn read_body_tables(spec: &mut CaseSpec, path: &Path) -> Result<(), CaseFileErro
     Ok(())
 }
 
+/// The value at a deserialiser's error path in `table`, if it is there.
+fn value_at<'a>(
+    table: &'a toml::Table,
+    path: &serde_path_to_error::Path,
+) -> Option<&'a toml::Value> {
+    use serde_path_to_error::Segment;
+    let mut segs = path.iter();
+    let Some(Segment::Map { key }) = segs.next() else {
+        return None;
+    };
+    let mut cur = table.get(key)?;
+    for s in segs {
+        cur = match s {
+            Segment::Map { key } => cur.as_table()?.get(key)?,
+            Segment::Seq { index } => cur.as_array()?.get(*index)?,
+            _ => return None,
+        };
+    }
+    Some(cur)
+}
+
+/// A TOML value as the user wrote it, shortened.
+fn shown(v: &toml::Value) -> String {
+    let s = match v {
+        toml::Value::String(t) => format!("\"{}\"", t.escape_debug()),
+        toml::Value::Table(_) => "a table".into(),
+        other => other.to_string(),
+    };
+    if s.chars().count() > 60 {
+        format!("{}…", s.chars().take(60).collect::<String>())
+    } else {
+        s
+    }
+}
+
+/// The deserialiser's message in the case's words: what was expected, in plain terms, and
+/// what was given. A name key (an enum) given a value that is not a string gets the list
+/// of its names, found by asking the deserialiser again with a string there.
+fn reword(message: &str, table: &toml::Table, path: &serde_path_to_error::Path) -> String {
+    let given = value_at(table, path).map(shown);
+    if message.contains("expected string only") || message.starts_with("wanted exactly 1 element") {
+        let names = names_of(table, path);
+        return match (names, given) {
+            (Some(list), Some(g)) => format!("expected one of {list} (a name in quotes), got {g}"),
+            (Some(list), None) => format!("expected one of {list} (a name in quotes)"),
+            (None, Some(g)) => format!("expected a name in quotes, got {g}"),
+            (None, None) => "expected a name in quotes".into(),
+        };
+    }
+    if message.starts_with("invalid length ")
+        && message.ends_with("expected fewer elements in array")
+    {
+        return match given {
+            Some(g) => format!("too many values in the list, got {g}"),
+            None => "too many values in the list".into(),
+        };
+    }
+    if let Some(rest) = message.strip_prefix("invalid length ") {
+        if let Some((_, n)) = rest.split_once(", expected an array of length ") {
+            let what = format!("a list of {} values", n.trim());
+            return match given {
+                Some(g) => format!("expected {what}, got {g}"),
+                None => format!("expected {what}"),
+            };
+        }
+    }
+    let Some(rest) = message
+        .strip_prefix("invalid type: ")
+        .or_else(|| message.strip_prefix("invalid value: "))
+    else {
+        return message.to_string();
+    };
+    let Some((_, expected)) = rest.split_once(", expected ") else {
+        return message.to_string();
+    };
+    let expected = match expected.trim() {
+        "u8" => "a whole number from 0 to 255".to_string(),
+        "u16" | "u32" | "u64" | "usize" => "a whole number, 0 or more".to_string(),
+        "i8" | "i16" | "i32" | "i64" | "isize" => "a whole number".to_string(),
+        "f32" | "f64" => "a number".to_string(),
+        "a boolean" => "true or false".to_string(),
+        "a sequence" => "a list [...]".to_string(),
+        "a string" => "a name or text in quotes".to_string(),
+        other if other.starts_with("struct ") || other == "a map" => "a table".to_string(),
+        other => other.to_string(),
+    };
+    match given {
+        Some(g) => format!("expected {expected}, got {g}"),
+        None => format!("expected {expected}"),
+    }
+}
+
+/// "`a`, `b` or `c`": the names a name key takes, from the deserialiser's own list.
+fn names_of(table: &toml::Table, path: &serde_path_to_error::Path) -> Option<String> {
+    use serde_path_to_error::Segment;
+    const PROBE: &str = "\u{1}not-a-name";
+    let mut t = table.clone();
+    let mut segs: Vec<&Segment> = path.iter().collect();
+    let last = segs.pop()?;
+    let mut cur: &mut toml::Value = match segs.first() {
+        Some(Segment::Map { key }) => t.get_mut(key)?,
+        None => {
+            let Segment::Map { key } = last else {
+                return None;
+            };
+            t.insert(key.clone(), toml::Value::String(PROBE.into()));
+            return probe(t, PROBE);
+        }
+        _ => return None,
+    };
+    for s in segs.iter().skip(1) {
+        cur = match s {
+            Segment::Map { key } => cur.as_table_mut()?.get_mut(key)?,
+            Segment::Seq { index } => cur.as_array_mut()?.get_mut(*index)?,
+            _ => return None,
+        };
+    }
+    match last {
+        Segment::Map { key } => {
+            cur.as_table_mut()?
+                .insert(key.clone(), toml::Value::String(PROBE.into()));
+        }
+        Segment::Seq { index } => {
+            *cur.as_array_mut()?.get_mut(*index)? = toml::Value::String(PROBE.into())
+        }
+        _ => return None,
+    }
+    probe(t, PROBE)
+}
+
+fn probe(t: toml::Table, probe: &str) -> Option<String> {
+    let e = serde_path_to_error::deserialize::<_, CaseSpec>(toml::Value::Table(t)).err()?;
+    let m = e.inner().message().to_string();
+    let list = m.strip_prefix(&format!("unknown variant `{probe}`, expected "))?;
+    Some(list.strip_prefix("one of ").unwrap_or(list).to_string())
+}
+
 fn fix_for(message: &str) -> String {
     if message.starts_with("unknown field") {
         "remove the key or correct its spelling (docs/case-format.md lists every key)".into()
     } else if message.starts_with("missing field") {
         "add the key (docs/case-format.md says what it means)".into()
+    } else if message.contains("expected string only")
+        || message.starts_with("wanted exactly 1 element")
+    {
+        "write one of the names listed, in quotes, e.g. shape = \"rectangle\"".into()
     } else if message.starts_with("invalid type") {
         "give a value of the expected type, e.g. 1.0 for a number, \"name\" for text".into()
     } else if message.starts_with("unknown variant") {
         "use one of the values listed".into()
     } else if message.starts_with("invalid length") {
-        "give one value per coordinate, e.g. [x, y]".into()
+        "give as many values as asked, e.g. [x, y] for a point".into()
     } else {
         "see docs/case-format.md".into()
     }

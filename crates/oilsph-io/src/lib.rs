@@ -9,6 +9,7 @@
 pub mod atomic;
 pub mod case_file;
 pub mod gauges;
+pub mod memory;
 pub mod output;
 pub mod plot;
 pub mod pvd;

@@ -499,7 +499,7 @@ end = 0.1
 "#,
         overrides: &[],
         stage: Stage::Parse,
-        expect: &["phases[0].rho0", "invalid type", "string"],
+        expect: &["phases[0].rho0", "expected a number", "got \"1000\""],
     },
 
     // A wrong type inside a [[fluid]] region. Regions are an internally tagged enum
@@ -532,7 +532,7 @@ end = 0.1
 "#,
         overrides: &[],
         stage: Stage::Parse,
-        expect: &["fluid[0].radius", "invalid type"],
+        expect: &["fluid[0].radius", "expected a number", "got \"big\""],
     },
 
     wrong_length_coordinates: Row {
@@ -560,7 +560,7 @@ end = 0.1
 "#,
         overrides: &[],
         stage: Stage::Parse,
-        expect: &["domain.min", "invalid length"],
+        expect: &["domain.min", "too many values", "got [-0.1, -0.1, 0.0]"],
     },
 
     unknown_integrator: Row {
@@ -1225,7 +1225,7 @@ cfl = 1.5
         text: flume!("[gauges]\nline = { from = 1.0, to = 3.0, count = 0 }\n"),
         overrides: &[],
         stage: Stage::Validate,
-        expect: &["gauges.line.count", "at least 1"],
+        expect: &["gauges.line.count", "between 1 and 10000", "got 0"],
     },
 
     gauge_interval_negative: Row {
@@ -1276,7 +1276,7 @@ cfl = 1.5
         text: VALID,
         overrides: &["time.end=soon"],
         stage: Stage::Parse,
-        expect: &["time.end", "invalid type", "soon"],
+        expect: &["time.end", "expected a number", "soon"],
     },
 
     // ---- [[interfaces]] and the two-phase physics keys (on the valid two-phase case)
@@ -1312,7 +1312,7 @@ cfl = 1.5
         text: TWO_PHASE,
         overrides: &["interfaces.0.phases=[\"water\"]"],
         stage: Stage::Parse,
-        expect: &["interfaces[0].phases", "length 2"],
+        expect: &["interfaces[0].phases", "a list of 2 values", "got [\"water\"]"],
     },
 
     interface_unknown_key: Row {

@@ -2,6 +2,7 @@
 
 use crate::cli::CaseArgs;
 use crate::{EXIT_FAILED, EXIT_INPUT, EXIT_OK};
+use oilsph_core::case::footprint::human_bytes;
 use oilsph_core::particles::Kind;
 use std::time::Instant;
 
@@ -23,6 +24,11 @@ pub(crate) fn run(args: &CaseArgs) -> i32 {
         kinds[0],
         kinds[1],
     );
+    let free = match oilsph_io::memory::available() {
+        Ok(Some((b, source))) => format!("; {} {}", human_bytes(b), source.words()),
+        _ => String::new(),
+    };
+    println!("{}{free}", sim.case.footprint().summary());
     for b in &sim.bodies().list {
         println!(
             "body {}: {} particles, {}{}",

@@ -83,7 +83,7 @@ pub struct RenderArgs {
     pub out: PathBuf,
     /// Times (s) of the PNG frames, comma-separated (default: the first, middle and last
     /// snapshot); each frame is the snapshot nearest to its time.
-    #[arg(long, value_delimiter = ',')]
+    #[arg(long, value_delimiter = ',', allow_negative_numbers = true)]
     pub times: Vec<f64>,
     /// What colours the fluid: phase, pressure or speed.
     #[arg(long, default_value = "phase")]
@@ -98,8 +98,19 @@ pub struct RenderArgs {
     #[arg(long, default_value_t = 1)]
     pub gif_every: usize,
     /// The region shown, xmin,ymin,xmax,ymax in m (default: the domain).
-    #[arg(long, value_delimiter = ',')]
+    #[arg(long, value_delimiter = ',', allow_negative_numbers = true)]
     pub region: Vec<f64>,
+}
+
+/// `x` as a TOML float (`nan`, `inf` and `-inf` included, which Rust writes otherwise).
+pub fn toml_float(x: f64) -> String {
+    if x.is_nan() {
+        "nan".into()
+    } else if x.is_infinite() {
+        if x > 0.0 { "inf" } else { "-inf" }.into()
+    } else {
+        format!("{x:?}")
+    }
 }
 
 /// A case file and overrides, common to every command.
@@ -108,10 +119,10 @@ pub struct CaseArgs {
     /// The case file (TOML), e.g. cases/dam_break_2d.toml.
     pub case: PathBuf,
     /// Particle spacing dx (m), overriding resolution.dx.
-    #[arg(long)]
+    #[arg(long, allow_negative_numbers = true)]
     pub dx: Option<f64>,
     /// End time (s), overriding time.end.
-    #[arg(long)]
+    #[arg(long, allow_negative_numbers = true)]
     pub end_time: Option<f64>,
     /// Override any case key: KEY is a dotted path (e.g. physics.artificial_viscosity,
     /// phases.0.c0), VALUE a TOML value. Repeatable.
@@ -124,10 +135,10 @@ impl CaseArgs {
     pub fn overrides(&self) -> Vec<String> {
         let mut v = Vec::new();
         if let Some(dx) = self.dx {
-            v.push(format!("resolution.dx={dx:?}"));
+            v.push(format!("resolution.dx={}", toml_float(dx)));
         }
         if let Some(t) = self.end_time {
-            v.push(format!("time.end={t:?}"));
+            v.push(format!("time.end={}", toml_float(t)));
         }
         v.extend(self.set.iter().cloned());
         v
@@ -154,7 +165,12 @@ pub struct RunArgs {
     #[arg(long)]
     pub quiet: bool,
     /// Also write a checkpoint every this many seconds of wall time (0: only at snapshots).
-    #[arg(long, default_value_t = 600.0, value_name = "SECONDS")]
+    #[arg(
+        long,
+        default_value_t = 600.0,
+        value_name = "SECONDS",
+        allow_negative_numbers = true
+    )]
     pub checkpoint_every: f64,
 }
 
@@ -182,7 +198,7 @@ pub struct ValidateArgs {
     #[arg(long)]
     pub out: Option<PathBuf>,
     /// Particle spacing dx (m), overriding the validation's default.
-    #[arg(long)]
+    #[arg(long, allow_negative_numbers = true)]
     pub dx: Option<f64>,
     /// Shorter runs where the validation defines how (for tests).
     #[arg(long)]

@@ -380,3 +380,132 @@ fn issue_16_a_locked_output_folder_is_refused_and_a_stale_lock_taken_over() {
         assert!(!dir.join(".oilsph.lock").exists());
     }
 }
+
+/// The issue's reproducers: each was killed by the allocator (exit 134) or asked for more
+/// than the machine has. Each is now refused with exit 2, a message naming the key, and
+/// the fix, before any particle is built.
+#[test]
+fn issue_16_a_case_too_large_for_memory_is_refused_before_allocating() {
+    let case = case_path("dam_break_2d");
+    let case = case.to_str().unwrap();
+    // 8.9e7 particles, ~60 GB: more than any CI machine has free.
+    let o = oilsph()
+        .args(["check", case, "--dx", "1.5e-4"])
+        .env("OILSPH_MEMORY_LIMIT", "4G")
+        .output()
+        .unwrap();
+    assert_eq!(o.status.code(), Some(2));
+    let err = String::from_utf8_lossy(&o.stderr);
+    assert!(
+        err.contains("resolution.dx")
+            && err.contains("needs about")
+            && err.contains("4.0 GiB allowed by OILSPH_MEMORY_LIMIT")
+            && err.contains("larger dx"),
+        "{err}"
+    );
+    // Under a limit, `run` refuses the same way and leaves no output folder.
+    let dir = scratch("too_big").join("out");
+    let o = oilsph()
+        .args(["run", case, "--quiet", "--out", dir.to_str().unwrap()])
+        .env("OILSPH_MEMORY_LIMIT", "1M")
+        .output()
+        .unwrap();
+    assert_eq!(o.status.code(), Some(2));
+    assert!(!dir.exists(), "nothing written for a refused case");
+    for (set, field) in [
+        ("domain.max=[1e9, 1e9]", "domain"),
+        ("walls.0.points=[[0, 0], [1e20, 0]]", "walls[0].points[1]"),
+    ] {
+        let o = run(&["check", case, "--set", set]);
+        assert_eq!(o.status.code(), Some(2), "{set}");
+        let err = String::from_utf8_lossy(&o.stderr);
+        assert!(err.contains(field) && err.contains("fix:"), "{set}: {err}");
+    }
+    let flume = case_path("cnoidal_flat");
+    let o = run(&[
+        "check",
+        flume.to_str().unwrap(),
+        "--set",
+        "gauges.line.count=1000000000",
+    ]);
+    assert_eq!(o.status.code(), Some(2));
+    let err = String::from_utf8_lossy(&o.stderr);
+    assert!(err.contains("gauges.line.count"), "{err}");
+}
+
+/// `check` prints the estimate, and a bad `OILSPH_MEMORY_LIMIT` is an input error.
+#[test]
+fn issue_16_check_prints_the_memory_estimate() {
+    let case = case_path("hydrostatic_tank");
+    let case = case.to_str().unwrap();
+    let o = oilsph()
+        .args(["check", case, "--dx", "0.05"])
+        .env("OILSPH_MEMORY_LIMIT", "8G")
+        .output()
+        .unwrap();
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let out = String::from_utf8_lossy(&o.stdout);
+    assert!(
+        out.contains("memory: about") && out.contains("allowed by OILSPH_MEMORY_LIMIT"),
+        "{out}"
+    );
+    let o = oilsph()
+        .args(["check", case])
+        .env("OILSPH_MEMORY_LIMIT", "lots")
+        .output()
+        .unwrap();
+    assert_eq!(o.status.code(), Some(2));
+    assert!(
+        String::from_utf8_lossy(&o.stderr).contains("OILSPH_MEMORY_LIMIT: \"lots\" is not a size")
+    );
+}
+
+/// The issue's message defects: each says what was expected, in the case's words.
+#[test]
+fn issue_16_messages_say_what_was_expected_in_the_case_words() {
+    let case = case_path("dam_break_2d");
+    let case = case.to_str().unwrap();
+    let expect = |args: &[&str], want: &[&str]| {
+        let o = run(args);
+        assert_eq!(o.status.code(), Some(2), "{args:?}");
+        let err = String::from_utf8_lossy(&o.stderr);
+        for w in want {
+            assert!(err.contains(w), "{args:?}: want {w:?} in\n{err}");
+        }
+        assert!(
+            !err.contains("unit variant") && !err.contains("tip:"),
+            "{err}"
+        );
+    };
+    expect(
+        &["check", case, "--set", "fluid.0.shape=42"],
+        &[
+            "fluid[0].shape",
+            "expected one of `rectangle`, `circle`, `polygon`",
+            "got 42",
+        ],
+    );
+    expect(
+        &["check", case, "--dx", "-1"],
+        &["resolution.dx", "positive length", "got -1"],
+    );
+    expect(
+        &["check", case, "--dx", "nan"],
+        &["resolution.dx", "positive length", "got NaN"],
+    );
+    expect(
+        &["check", case, "--set", "walls.0.points.1=[nan, 0]"],
+        &["walls[0].points[1]", "finite", "NaN"],
+    );
+    expect(
+        &["check", case, "--set", "walls.0.layers=2.5"],
+        &["walls[0].layers", "whole number", "got 2.5"],
+    );
+    let dir = scratch("not_utf8");
+    let bad = dir.join("bad.toml");
+    std::fs::write(&bad, b"name = \"\xff\xfe\"\n").unwrap();
+    expect(
+        &["check", bad.to_str().unwrap()],
+        &["not a text file in UTF-8", "saved as UTF-8"],
+    );
+}

@@ -72,6 +72,31 @@ pub(crate) fn coords_finite(c: &Coords) -> bool {
     c.iter().all(|x| x.is_finite())
 }
 
+/// Checks a vertex list: at least `min` vertices (`what` says of what), each finite; the
+/// error names the count or the vertex at fault.
+pub(crate) fn vertices(
+    field: &str,
+    pts: &[Coords],
+    min: usize,
+    what: &str,
+    example: &str,
+) -> Result<(), CaseError> {
+    check(
+        pts.len() >= min,
+        field.to_string(),
+        format!("{what} needs at least {min} vertices, got {}", pts.len()),
+        example,
+    )?;
+    if let Some(i) = pts.iter().position(|c| !coords_finite(c)) {
+        return Err(CaseError::new(
+            format!("{field}[{i}]"),
+            format!("must be finite coordinates in m, got {:?}", pts[i]),
+            "give every vertex as [x, y] in m",
+        ));
+    }
+    Ok(())
+}
+
 /// A fluid region: its shape and phase.
 #[derive(Clone, Debug, PartialEq)]
 pub struct Region {
@@ -262,7 +287,7 @@ impl Case {
             warnings: Vec::new(),
             summary: Vec::new(),
         };
-        case.walls = walls(spec, &params)?;
+        case.walls = walls(spec, &params, domain_min, domain_max)?;
         if let Some(w) = &spec.wavemaker {
             let wm = crate::flume::wavemaker(&case, w, &params, &mut warnings)?;
             summary.push(wm.summary.clone());
@@ -293,6 +318,7 @@ impl Case {
         case.params = params;
         case.warnings = warnings;
         case.summary = summary;
+        case.footprint().check_limits()?;
         Ok(case)
     }
 
@@ -355,8 +381,16 @@ fn resolution(case: &CaseSpec) -> Result<(Real, Real), CaseError> {
 fn domain(case: &CaseSpec) -> Result<(Vector, Vector), CaseError> {
     let dmin = case.domain.min;
     let dmax = case.domain.max;
+    for (key, c) in [("min", dmin), ("max", dmax)] {
+        check(
+            coords_finite(&c),
+            format!("domain.{key}"),
+            format!("must be finite coordinates in m, got {c:?}"),
+            "give domain.min and domain.max as the lower and upper corners in m",
+        )?;
+    }
     check(
-        coords_finite(&dmin) && coords_finite(&dmax) && (0..DIM).all(|d| dmin[d] < dmax[d]),
+        (0..DIM).all(|d| dmin[d] < dmax[d]),
         "domain",
         format!("min {dmin:?} must be below max {dmax:?} in every direction"),
         "give domain.min and domain.max as the lower and upper corners in m",
@@ -869,17 +903,22 @@ fn still_level(
     Ok(y)
 }
 
-fn walls(case: &CaseSpec, params: &SphParams) -> Result<Vec<Wall>, CaseError> {
+fn walls(
+    case: &CaseSpec,
+    params: &SphParams,
+    lo: Vector,
+    hi: Vector,
+) -> Result<Vec<Wall>, CaseError> {
+    let inside =
+        |p: Vector, lo: Vector, hi: Vector| (0..DIM).all(|d| p[d] >= lo[d] && p[d] <= hi[d]);
     let mut out = Vec::new();
     for (k, w) in case.walls.iter().enumerate() {
         let f = |name: &str| format!("walls[{k}].{name}");
-        check(
-            w.points.len() >= 2 && w.points.iter().all(coords_finite),
-            f("points"),
-            format!(
-                "a wall needs at least 2 finite vertices, got {}",
-                w.points.len()
-            ),
+        vertices(
+            &f("points"),
+            &w.points,
+            2,
+            "a wall",
             "list the polyline vertices, e.g. points = [[0,1],[0,0],[4,0],[4,1]]",
         )?;
         check(
@@ -906,6 +945,13 @@ fn walls(case: &CaseSpec, params: &SphParams) -> Result<Vec<Wall>, CaseError> {
                 f("points"),
                 format!("two consecutive vertices coincide at {a} / {b}"),
                 "remove the repeated vertex",
+            ));
+        }
+        if let Some((i, p)) = pts.iter().enumerate().find(|(_, p)| !inside(**p, lo, hi)) {
+            return Err(CaseError::new(
+                format!("walls[{k}].points[{i}]"),
+                format!("the vertex {p} lies outside the domain {lo} to {hi}"),
+                "enlarge [domain] to hold the walls and a few dx around them, or correct the vertex",
             ));
         }
         let phase = match &w.phase {
@@ -1197,13 +1243,11 @@ fn body_shape(k: usize, b: &BodySpec, case: &Case) -> Result<(Solid, Vector), Ca
                 "is missing: shape \"polygon\" needs points".into(),
                 "add points",
             )?;
-            check(
-                pts.len() >= 3 && pts.iter().all(coords_finite),
-                field.clone(),
-                format!(
-                    "a polygon needs at least 3 finite vertices, got {}",
-                    pts.len()
-                ),
+            vertices(
+                &field,
+                &pts,
+                3,
+                "a polygon",
                 "list the vertices in order, e.g. points = [[0,0],[1,0],[0,1]]",
             )?;
             let v: Vec<Vector> = pts.iter().map(|c| vector(*c)).collect();
@@ -1589,8 +1633,16 @@ fn region_shape(k: usize, reg: &RegionSpec) -> Result<RegionShape, CaseError> {
     match reg.shape {
         ShapeKind::Rectangle => {
             let (min, max) = (reg.min.unwrap_or_default(), reg.max.unwrap_or_default());
+            for (key, c) in [("min", min), ("max", max)] {
+                check(
+                    coords_finite(&c),
+                    f(key),
+                    format!("must be finite coordinates in m, got {c:?}"),
+                    "give the lower and upper corners of the rectangle in m",
+                )?;
+            }
             check(
-                coords_finite(&min) && coords_finite(&max) && (0..DIM).all(|d| min[d] < max[d]),
+                (0..DIM).all(|d| min[d] < max[d]),
                 f("min"),
                 format!("min {min:?} must be below max {max:?} in every direction"),
                 "give the lower and upper corners of the rectangle in m",
@@ -1618,13 +1670,11 @@ fn region_shape(k: usize, reg: &RegionSpec) -> Result<RegionShape, CaseError> {
         }
         ShapeKind::Polygon => {
             let pts = reg.points.clone().unwrap_or_default();
-            check(
-                pts.len() >= 3 && pts.iter().all(coords_finite),
-                f("points"),
-                format!(
-                    "a polygon needs at least 3 finite vertices, got {}",
-                    pts.len()
-                ),
+            vertices(
+                &f("points"),
+                &pts,
+                3,
+                "a polygon",
                 "list the vertices in order, e.g. points = [[0,0],[1,0],[0,1]]",
             )?;
             let v: Vec<Vector> = pts.iter().map(|c| vector(*c)).collect();

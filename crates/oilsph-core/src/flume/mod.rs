@@ -476,6 +476,9 @@ pub fn sweep_range(motion: &Prescribed, e: Vector, t_end: Real) -> (Real, Real) 
         })
 }
 
+/// At most this many gauges on a line (each is a column of `diagnostics.csv`).
+pub const MAX_GAUGES: u64 = 10_000;
+
 /// The gauges of `case`, validated; one summary line.
 pub fn gauges(
     g: &crate::case::GaugesSpec,
@@ -493,11 +496,11 @@ pub fn gauges(
                 ));
             }
         }
-        if l.count == 0 {
+        if l.count == 0 || l.count as u64 > MAX_GAUGES {
             return Err(CaseError::new(
                 "gauges.line.count",
-                "must be at least 1".to_string(),
-                "give the number of gauges on the line, e.g. count = 9",
+                format!("must be between 1 and {MAX_GAUGES}, got {}", l.count),
+                "give the number of gauges on the line, e.g. count = 9 (each is a column of diagnostics.csv)",
             ));
         }
     }

@@ -23,10 +23,10 @@
 
 use crate::kernel::Kernel;
 use crate::math::{Real, Vector};
-use crate::physics::density_diffusion::hydrostatic_difference;
-use crate::physics::PhaseParams;
 use crate::neighbours::CellGrid;
 use crate::particles::{Kind, Particles};
+use crate::physics::density_diffusion::hydrostatic_difference;
+use crate::physics::PhaseParams;
 use rayon::prelude::*;
 
 /// The hydrostatic correction of the filter: gravity and the phase table.

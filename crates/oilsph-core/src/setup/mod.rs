@@ -87,15 +87,7 @@ fn fill_lattice(case: &Case) -> Result<Vec<(Vector, usize)>, CaseError> {
     let imax: Vec<i64> = (0..DIM)
         .map(|d| (bb_max[d] / dx).ceil() as i64 + 1)
         .collect();
-    let nx = (imax[0] - imin[0]) as usize;
-    let ny = (imax[1] - imin[1]) as usize;
-    if nx.saturating_mul(ny) > 200_000_000 {
-        return Err(CaseError::new(
-            "resolution.dx",
-            format!("dx = {dx} m gives over 2e8 lattice points for the fluid regions"),
-            "use a larger dx",
-        ));
-    }
+    // `Case::resolve` has bounded the lattice (`case::footprint`).
     let mut pts = Vec::new();
     let mut count = vec![0usize; case.regions.len()];
     for iy in imin[1]..imax[1] {

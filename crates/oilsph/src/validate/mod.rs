@@ -20,8 +20,8 @@ pub mod oil_layer;
 mod report;
 pub mod rising_plume;
 pub mod static_drop;
-pub mod still_water;
 pub mod stats;
+pub mod still_water;
 
 pub mod waves;
 

@@ -301,12 +301,19 @@ mod tests {
         // Hydrostatic in the interior; near the side walls a pressure that a fit over the
         // whole width would see.
         let s = lattice(0.025, |x, y| {
-            let side = if !(0.15..=0.85).contains(&x) { 3000.0 * y } else { 0.0 };
+            let side = if !(0.15..=0.85).contains(&x) {
+                3000.0 * y
+            } else {
+                0.0
+            };
             9810.0 * (0.5 - y) + side
         });
         let f = fit(&s, &TANK).unwrap();
         assert!((f.gradient / 9810.0 - 1.0).abs() < 1e-9, "{f:?}");
-        assert!((f.bed_pressure / (9810.0 * 0.5) - 1.0).abs() < 1e-9, "{f:?}");
+        assert!(
+            (f.bed_pressure / (9810.0 * 0.5) - 1.0).abs() < 1e-9,
+            "{f:?}"
+        );
     }
 
     #[test]
