@@ -5,12 +5,13 @@
 mod common;
 use common::{oilsph, scratch};
 
-const NAMES: [&str; 10] = [
+const NAMES: [&str; 11] = [
     "dam_break",
     "hydrostatic",
     "hysing_tc1",
     "rising_plume_0p8",
     "static_drop",
+    "still_water",
     "oil_layer",
     "regular_waves_flat",
     "cnoidal_flat",

@@ -3,13 +3,25 @@
 //!
 //! Runs `cases/rising_plume_0p8.toml` (phases `water` and `oil`, an oil circle of radius R
 //! in a water tank). The top of the plume, Z(t) = `oil_ymax` + dx/2 (the top edge of the
-//! highest particle's volume), is compared with
-//! Z(t) = Z_s + ½ √(((ρ_w − ρ_o)/ρ_w) g R) t, Z_s = y_centre + R the initial top, over the
-//! time until the law's top reaches 1.5 R below the water surface (or the end time): the
-//! mean absolute error must not exceed the paper's 0.1434 m. The plume must also rise
-//! straight: |x_c − x_centre| ≤ 0.02 R over the same window.
+//! highest particle's volume), is compared with the law
+//! Z(t) = Z_s + U t, U = ½ √(g′ R), g′ = g (ρ_w − ρ_o)/ρ_w, Z_s = y_centre + R the initial
+//! top, over the time until the law's top reaches 1.5 R below the water surface (or the end
+//! time). A disc released from rest cannot follow a law that moves at full speed from
+//! t = 0 (its acceleration is at most g (ρ_w − ρ_o)/(ρ_w + ρ_o), so it lags by ≥ 0.34 m),
+//! so the metrics (issue 13) are:
 //!
-//! Needs the diagnostics columns `t`, `oil_ymax`, `oil_xc`.
+//! - `top_mae`: the MAE against the law from t = 0, information only, beside the paper's
+//!   0.1434 m;
+//! - `top_mae_virtual_origin`: the MAE against the law shifted by one virtual time origin
+//!   t0 (least squares over the window, reported), at most 0.1434 m;
+//! - `cap_rise_speed`: the top's rise speed (least-squares slope) over the steady window
+//!   [`STEADY`] (after the start-up, before the cap splits) against the 2D cap-bubble law
+//!   U_c = ½ √(g′ R_c) (Collins 1965; Davies & Taylor 1950 in 2D), R_c the radius of
+//!   curvature of the cap, fitted to the top of the oil in every snapshot of the same
+//!   window ([`cap_radius`]), within 10%; ½ √(g′ R) with the initial radius is reported too;
+//! - `xc_asymmetry`: |x_c − x_centre| until the end of the steady window, at most 0.02 R.
+//!
+//! Needs the diagnostics columns `t`, `oil_ymax`, `oil_xc` and the snapshots.
 
 use super::stats::{self, Curve};
 use super::{
@@ -25,7 +37,7 @@ use oilsph_io::case_file::LoadedCase;
 /// The registry entry.
 pub const ENTRY: Entry = Entry {
     name: "rising_plume_0p8",
-    summary: "Oil plume (density ratio 0.8) rising in still water: top Z(t) vs the paper's rise law (MAE <= 0.1434 m), symmetry",
+    summary: "Oil plume (density ratio 0.8) rising in still water: top vs the paper's rise law from a fitted virtual origin (MAE <= 0.1434 m), cap speed vs 1/2 sqrt(g' R_c) (10%), symmetry",
     run,
 };
 
@@ -34,6 +46,14 @@ const CASE: &str = "rising_plume_0p8";
 pub const MAE_LIMIT: f64 = 0.1434;
 /// Symmetry tolerance as a fraction of R.
 pub const SYMMETRY: f64 = 0.02;
+/// The steady window (s): after the start-up (the top reaches the law's speed by about
+/// 1 s) and before the cap splits into two lobes (about 5.5 s at dx = 0.1 m).
+pub const STEADY: (f64, f64) = (1.5, 5.0);
+/// Tolerance of the cap rise speed against ½ √(g′ R_c).
+pub const CAP_TOLERANCE: f64 = 0.10;
+/// The cap is fitted to the top of the oil within this fraction of R below its highest
+/// point.
+pub const CAP_DEPTH: f64 = 0.5;
 
 /// The plume set-up, from the case.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -79,9 +99,19 @@ impl Plume {
         self.cy + self.r
     }
 
-    /// Rise speed ½ √(((ρ_w − ρ_o)/ρ_w) g R) (m/s).
+    /// Reduced gravity g′ = g (ρ_w − ρ_o)/ρ_w (m/s²).
+    pub fn g_reduced(&self) -> f64 {
+        (self.rho_w - self.rho_o) / self.rho_w * self.g
+    }
+
+    /// Rise speed ½ √(g′ R) (m/s).
     pub fn speed(&self) -> f64 {
-        0.5 * ((self.rho_w - self.rho_o) / self.rho_w * self.g * self.r).sqrt()
+        self.cap_speed(self.r)
+    }
+
+    /// The 2D cap-bubble speed ½ √(g′ R_c) for a cap of curvature radius `r_c` (m/s).
+    pub fn cap_speed(&self, r_c: f64) -> f64 {
+        0.5 * (self.g_reduced() * r_c).sqrt()
     }
 
     /// The law's top at `t` (m).
@@ -101,6 +131,12 @@ impl Plume {
 pub struct Evaluation {
     /// MAE of the top with + dx/2 (m), and the samples used.
     pub mae: f64,
+    /// The fitted virtual time origin t0 (s): the law Z_s + U (t − t0).
+    pub t0: f64,
+    /// MAE of the top against the law from t0 (m).
+    pub mae_virtual_origin: f64,
+    /// The top's least-squares rise speed over [`STEADY`] (m/s).
+    pub rise_speed: f64,
     /// MAE of the top at the particle centres (m).
     pub mae_centres: f64,
     /// Samples in the window.
@@ -121,6 +157,105 @@ fn mae_against_law(top: &Curve, p: &Plume) -> (f64, usize) {
     (if n > 0 { sum / n as f64 } else { f64::NAN }, n)
 }
 
+/// The virtual origin t0 that fits Z_s + U (t − t0) to `top` best over the window (least
+/// squares: t0 is the mean lag (Z_s + U t − Z)/U), and the MAE from it.
+fn virtual_origin(top: &Curve, p: &Plume) -> (f64, f64) {
+    let w = stats::window(top, 0.0, p.window_end());
+    if w.is_empty() {
+        return (f64::NAN, f64::NAN);
+    }
+    let u = p.speed();
+    let t0 = w.iter().map(|&(t, z)| (p.law(t) - z) / u).sum::<f64>() / w.len() as f64;
+    let mae = w
+        .iter()
+        .map(|&(t, z)| (z - p.law(t - t0)).abs())
+        .sum::<f64>()
+        / w.len() as f64;
+    (t0, mae)
+}
+
+/// The least-squares slope of `c` over [a, b] (NaN with fewer than 2 points).
+pub fn slope(c: &Curve, a: f64, b: f64) -> f64 {
+    let w = stats::window(c, a, b);
+    let n = w.len() as f64;
+    if w.len() < 2 {
+        return f64::NAN;
+    }
+    let mt = w.iter().map(|p| p.0).sum::<f64>() / n;
+    let mz = w.iter().map(|p| p.1).sum::<f64>() / n;
+    let stt: f64 = w.iter().map(|p| (p.0 - mt).powi(2)).sum();
+    let stz: f64 = w.iter().map(|p| (p.0 - mt) * (p.1 - mz)).sum();
+    stz / stt
+}
+
+/// The radius of curvature (m) of the top of the oil in one snapshot: the highest oil
+/// particle of every column dx wide (plus dx/2), kept within `depth` below the highest of
+/// them and on the columns joined to it, fitted by least squares with a circle (Kåsa
+/// 1976), whose radius is R_c. `None` with fewer than 5 columns or a cap that is not
+/// convex (the circle's centre above the top).
+pub fn cap_radius(pos: &[[f64; 2]], dx: f64, depth: f64) -> Option<f64> {
+    let mut cols: std::collections::BTreeMap<i64, f64> = std::collections::BTreeMap::new();
+    for &[x, y] in pos {
+        let k = (x / dx).floor() as i64;
+        let top = y + 0.5 * dx;
+        let e = cols.entry(k).or_insert(f64::NEG_INFINITY);
+        *e = e.max(top);
+    }
+    let (&k_top, &y_top) = cols.iter().max_by(|a, b| a.1.total_cmp(b.1))?;
+    let keep = |k: &i64| cols.get(k).is_some_and(|&y| y >= y_top - depth);
+    let lo = (i64::MIN..=k_top).rev().take_while(|k| keep(k)).last()?;
+    let hi = (k_top..).take_while(|k| keep(k)).last()?;
+    let pts: Vec<(f64, f64)> = (lo..=hi)
+        .map(|k| ((k as f64 + 0.5) * dx, cols[&k]))
+        .collect();
+    if pts.len() < 5 {
+        return None;
+    }
+    // Kåsa's algebraic circle fit, x² + y² + D x + E y + F = 0 by linear least squares, in
+    // coordinates relative to the top column (exact for points on a circle).
+    let (x0, y0) = ((k_top as f64 + 0.5) * dx, y_top);
+    let mut m = [[0.0f64; 3]; 3];
+    let mut v = [0.0f64; 3];
+    for &(x, y) in &pts {
+        let (u, w) = (x - x0, y - y0);
+        let basis = [u, w, 1.0];
+        let rhs = -(u * u + w * w);
+        for i in 0..3 {
+            for j in 0..3 {
+                m[i][j] += basis[i] * basis[j];
+            }
+            v[i] += basis[i] * rhs;
+        }
+    }
+    let [d, e, f] = solve3(m, v)?;
+    let (cu, cw) = (-0.5 * d, -0.5 * e);
+    let r2 = cu * cu + cw * cw - f;
+    // A cap: the centre lies below the top.
+    (r2 > 0.0 && cw < 0.0).then(|| r2.sqrt())
+}
+
+/// Solves the 3 × 3 system m x = v by Cramer's rule (`None` if singular).
+fn solve3(m: [[f64; 3]; 3], v: [f64; 3]) -> Option<[f64; 3]> {
+    let det = |a: [[f64; 3]; 3]| {
+        a[0][0] * (a[1][1] * a[2][2] - a[1][2] * a[2][1])
+            - a[0][1] * (a[1][0] * a[2][2] - a[1][2] * a[2][0])
+            + a[0][2] * (a[1][0] * a[2][1] - a[1][1] * a[2][0])
+    };
+    let d = det(m);
+    if d.abs() < 1e-300 {
+        return None;
+    }
+    let mut out = [0.0; 3];
+    for (c, o) in out.iter_mut().enumerate() {
+        let mut a = m;
+        for r in 0..3 {
+            a[r][c] = v[r];
+        }
+        *o = det(a) / d;
+    }
+    Some(out)
+}
+
 /// Compares the diagnostics `diag` with the law (a pure function of the table).
 pub fn evaluate(diag: &Table, p: &Plume, dx: f64) -> anyhow::Result<Evaluation> {
     let ymax = diag.curve("t", "oil_ymax")?;
@@ -128,12 +263,17 @@ pub fn evaluate(diag: &Table, p: &Plume, dx: f64) -> anyhow::Result<Evaluation> 
     let top: Vec<(f64, f64)> = ymax.iter().map(|&(t, y)| (t, y + 0.5 * dx)).collect();
     let (mae, samples) = mae_against_law(&top, p);
     let (mae_centres, _) = mae_against_law(&ymax, p);
-    let asymmetry = stats::window(&xc, 0.0, p.window_end())
+    let (t0, mae_virtual_origin) = virtual_origin(&top, p);
+    let rise_speed = slope(&top, STEADY.0, STEADY.1.min(p.window_end()));
+    let asymmetry = stats::window(&xc, 0.0, STEADY.1.min(p.window_end()))
         .iter()
         .map(|&(_, x)| (x - p.cx).abs())
         .fold(f64::NAN, f64::max);
     Ok(Evaluation {
         mae,
+        t0,
+        mae_virtual_origin,
+        rise_speed,
         mae_centres,
         samples,
         asymmetry,
@@ -142,25 +282,61 @@ pub fn evaluate(diag: &Table, p: &Plume, dx: f64) -> anyhow::Result<Evaluation> 
     })
 }
 
-/// The metrics of an evaluation.
-pub fn metrics(e: &Evaluation, p: &Plume) -> Vec<Metric> {
+/// The metrics of an evaluation; `r_c` is the mean fitted cap radius over the steady
+/// window (m).
+pub fn metrics(e: &Evaluation, p: &Plume, r_c: f64) -> Vec<Metric> {
+    let steady_end = STEADY.1.min(p.window_end());
     vec![
-        Metric::at_most(
+        Metric::info(
             "top_mae",
             &format!(
-                "mean absolute error of the plume top (oil_ymax + dx/2) against Z_s + ½√(((ρw−ρo)/ρw) g R) t over 0 ≤ t ≤ {} s ({} samples); limit: the paper's MAE",
+                "mean absolute error of the plume top (oil_ymax + dx/2) against Z_s + ½√(g′R) t from t = 0 over 0 ≤ t ≤ {} s ({} samples); the paper's MAE is {MAE_LIMIT} m, which a plume released from rest cannot meet (see the notes)",
                 fmt_num(p.window_end()),
                 e.samples
             ),
             e.mae,
+            "m",
+        ),
+        Metric::at_most(
+            "top_mae_virtual_origin",
+            &format!(
+                "the same MAE against the law from a fitted virtual origin, Z_s + ½√(g′R) (t − t0), t0 = {} s; limit: the paper's MAE",
+                fmt_num(e.t0)
+            ),
+            e.mae_virtual_origin,
             MAE_LIMIT,
             "m",
+        ),
+        Metric::within_rel(
+            "cap_rise_speed",
+            &format!(
+                "rise speed of the top (least-squares slope over {} ≤ t ≤ {} s) against the 2D cap-bubble law ½√(g′ R_c), R_c = {} m the mean fitted radius of curvature of the cap (±{}%)",
+                fmt_num(STEADY.0),
+                fmt_num(steady_end),
+                fmt_num(r_c),
+                CAP_TOLERANCE * 100.0
+            ),
+            e.rise_speed,
+            p.cap_speed(r_c),
+            CAP_TOLERANCE,
+            "m/s",
+        ),
+        Metric::info(
+            "rise_speed_over_initial_radius_law",
+            &format!(
+                "the same rise speed over ½√(g′R) with the initial radius R = {} m ({} m/s)",
+                fmt_num(p.r),
+                fmt_num(p.speed())
+            ),
+            e.rise_speed / p.speed(),
+            "",
         ),
         Metric::at_most(
             "xc_asymmetry",
             &format!(
-                "largest |x_c − {}| of the oil over the same window (0.02 R)",
-                fmt_num(p.cx)
+                "largest |x_c − {}| of the oil over 0 ≤ t ≤ {} s, before the cap splits (0.02 R)",
+                fmt_num(p.cx),
+                fmt_num(steady_end)
             ),
             e.asymmetry,
             SYMMETRY * p.r,
@@ -169,12 +345,33 @@ pub fn metrics(e: &Evaluation, p: &Plume) -> Vec<Metric> {
     ]
 }
 
+/// The fitted cap radius of every snapshot in the steady window: (t, R_c).
+fn cap_radii(run: &super::ShippedRun, p: &Plume, dx: f64) -> anyhow::Result<Vec<(f64, f64)>> {
+    let oil = super::phase_index(&run.case, "oil")? as u8;
+    let states = super::snapshot_states(run, STEADY.0, STEADY.1.min(p.window_end()))?;
+    Ok(states
+        .iter()
+        .filter_map(|s| {
+            let pos: Vec<[f64; 2]> = (0..s.len())
+                .filter(|&i| s.is_fluid(i) && s.phase[i] == oil)
+                .map(|i| s.pos[i])
+                .collect();
+            cap_radius(&pos, dx, CAP_DEPTH * p.r).map(|r| (s.time, r))
+        })
+        .collect())
+}
+
 fn run(ctx: &Context) -> anyhow::Result<Outcome> {
     let run = run_shipped(ctx, CASE, &[], "run")?;
     let p = Plume::from_case(&run.case)?;
     let dx = run.case.spec.resolution.dx;
     let e = evaluate(&run.diagnostics, &p, dx).with_context(|| diagnostics_of(&run))?;
-    let metrics = metrics(&e, &p);
+    let radii = super::non_empty(
+        cap_radii(&run, &p, dx)?,
+        "snapshots with a fitted cap in the steady window",
+    )?;
+    let r_c = radii.iter().map(|q| q.1).sum::<f64>() / radii.len() as f64;
+    let metrics = metrics(&e, &p, r_c);
     let t_w = p.window_end();
     let notes = vec![
         format!(
@@ -189,6 +386,26 @@ fn run(ctx: &Context) -> anyhow::Result<Outcome> {
             fmt_num(e.mae)
         ),
         "Reference: Rostami Hosseinkhani et al. (2018), rise law (25) and MAE (26) = 0.1434 for this case (R = 1, tank 10R × 15R read as 10 m wide and 15 m tall).".into(),
+        format!(
+            "Why the plain MAE is information only: a disc released from rest accelerates at most at g (ρw − ρo)/(ρw + ρo) = {} m/s² (2D added mass), so reaching the law's {} m/s takes at least {} s and leaves at least {} m of lag that only a later overshoot can make up. The virtual origin t0 = {} s absorbs that start.",
+            fmt_num(p.g * (p.rho_w - p.rho_o) / (p.rho_w + p.rho_o)),
+            fmt_num(p.speed()),
+            fmt_num(p.speed() / (p.g * (p.rho_w - p.rho_o) / (p.rho_w + p.rho_o))),
+            fmt_num(0.5 * p.speed().powi(2) / (p.g * (p.rho_w - p.rho_o) / (p.rho_w + p.rho_o))),
+            fmt_num(e.t0)
+        ),
+        format!(
+            "Cap radius: in every snapshot of {} ≤ t ≤ {} s, the highest oil particle of each column dx wide (+ dx/2), within {} R below the highest, is fitted with a circle (Kåsa's least squares), whose radius is R_c. Mean over {} snapshots: {} m (range {} to {} m); the cap law gives {} m/s, the top rises at {} m/s. Collins (1965), Davies & Taylor (1950): a 2D cap rises at ½√(g′ R_c).",
+            fmt_num(STEADY.0),
+            fmt_num(STEADY.1.min(p.window_end())),
+            CAP_DEPTH,
+            radii.len(),
+            fmt_num(r_c),
+            fmt_num(radii.iter().map(|q| q.1).fold(f64::INFINITY, f64::min)),
+            fmt_num(radii.iter().map(|q| q.1).fold(f64::NEG_INFINITY, f64::max)),
+            fmt_num(p.cap_speed(r_c)),
+            fmt_num(e.rise_speed)
+        ),
     ];
     let law: Vec<(f64, f64)> = vec![(0.0, p.law(0.0)), (t_w, p.law(t_w))];
     let band = SYMMETRY * p.r;
@@ -202,7 +419,26 @@ fn run(ctx: &Context) -> anyhow::Result<Outcome> {
                 y_label: "top of the plume Z (m)".into(),
                 series: vec![
                     Series::line("oilsph, oil_ymax + dx/2", e.top.clone()),
-                    Series::line("Z_s + ½√(((ρw−ρo)/ρw) g R) t", law),
+                    Series::line("Z_s + ½√(g′R) t", law),
+                    Series::line(
+                        format!("the law from t0 = {} s", fmt_num(e.t0)),
+                        vec![
+                            (e.t0.max(0.0), p.law(e.t0.max(0.0) - e.t0)),
+                            (t_w, p.law(t_w - e.t0)),
+                        ],
+                    ),
+                ],
+            },
+        ),
+        (
+            "cap_radius".into(),
+            PlotSpec {
+                title: format!("Rising oil plume: radius of curvature of the cap (dx = {dx} m)"),
+                x_label: "t (s)".into(),
+                y_label: "R_c (m)".into(),
+                series: vec![
+                    Series::markers("fitted to the top of the oil", radii.clone()),
+                    Series::line("initial radius R", vec![(STEADY.0, p.r), (STEADY.1, p.r)]),
                 ],
             },
         ),
@@ -273,24 +509,75 @@ mod tests {
         assert_eq!(short.window_end(), 2.0);
     }
 
+    fn metric<'a>(m: &'a [Metric], name: &str) -> &'a Metric {
+        m.iter().find(|x| x.name == name).unwrap()
+    }
+
     #[test]
     fn the_law_itself_passes() {
         let dx = 0.05;
         let e = evaluate(&table(&P, dx, 0.0, 0.0), &P, dx).unwrap();
         assert!(e.mae < 1e-12 && (e.mae_centres - 0.5 * dx).abs() < 1e-12);
+        assert!(e.t0.abs() < 1e-12 && e.mae_virtual_origin < 1e-12);
+        assert!((e.rise_speed - P.speed()).abs() < 1e-9);
         assert!(e.samples > 80 && e.samples < 100, "{}", e.samples);
-        assert!(metrics(&e, &P).iter().all(|m| m.pass));
+        assert!(metrics(&e, &P, P.r).iter().all(|m| m.pass));
     }
 
     #[test]
-    fn a_lagging_or_drifting_plume_fails() {
+    fn a_late_start_is_absorbed_by_the_virtual_origin_but_noise_is_not() {
         let dx = 0.05;
-        let e = evaluate(&table(&P, dx, -0.2, 0.0), &P, dx).unwrap();
-        let m = metrics(&e, &P);
-        assert!(!m[0].pass && m[1].pass);
+        // The law started 0.5 s late: the plain MAE is large, the virtual one exact.
+        let e = evaluate(&table(&P, dx, -0.5 * P.speed(), 0.0), &P, dx).unwrap();
+        let m = metrics(&e, &P, P.r);
+        assert!(metric(&m, "top_mae").value > 0.3);
+        assert!((e.t0 - 0.5).abs() < 1e-9, "{}", e.t0);
+        assert!(metric(&m, "top_mae_virtual_origin").pass);
+        // A top that wobbles by ±0.2 m about the law: no origin removes that.
+        let mut t = table(&P, dx, 0.0, 0.0);
+        for (k, row) in t.rows.iter_mut().enumerate() {
+            row[1] += if k % 2 == 0 { 0.2 } else { -0.2 };
+        }
+        let e = evaluate(&t, &P, dx).unwrap();
+        assert!(!metric(&metrics(&e, &P, P.r), "top_mae_virtual_origin").pass);
+    }
+
+    #[test]
+    fn a_drifting_plume_or_a_wrong_cap_speed_fails() {
+        let dx = 0.05;
         let e = evaluate(&table(&P, dx, 0.0, 0.05), &P, dx).unwrap();
-        let m = metrics(&e, &P);
-        assert!(m[0].pass && !m[1].pass, "0.05 m > 0.02 R = 0.03 m");
+        let m = metrics(&e, &P, P.r);
+        assert!(!metric(&m, "xc_asymmetry").pass, "0.05 m > 0.02 R = 0.03 m");
+        // The top rises at ½√(g′R); a cap of radius 1.5 R would need 22% more.
+        let e = evaluate(&table(&P, dx, 0.0, 0.0), &P, dx).unwrap();
+        let m = metrics(&e, &P, 1.5 * P.r);
+        assert!(!metric(&m, "cap_rise_speed").pass);
+    }
+
+    /// The top of a disc of radius `r` centred at (5, 3) on a lattice of spacing `dx`.
+    fn disc(r: f64, dx: f64) -> Vec<[f64; 2]> {
+        let n = (r / dx).ceil() as i64 + 1;
+        let mut v = Vec::new();
+        for i in -n..=n {
+            for j in -n..=n {
+                let (x, y) = ((i as f64 + 0.5) * dx, (j as f64 + 0.5) * dx);
+                if x * x + y * y < r * r {
+                    v.push([5.0 + x, 3.0 + y]);
+                }
+            }
+        }
+        v
+    }
+
+    #[test]
+    fn the_cap_radius_of_a_disc_is_its_radius() {
+        for (r, dx) in [(1.5, 0.1), (1.0, 0.05), (2.5, 0.1)] {
+            let rc = cap_radius(&disc(r, dx), dx, 0.5 * 1.5).unwrap();
+            assert!((rc / r - 1.0).abs() < 0.08, "R = {r}: fitted {rc}");
+        }
+        // A flat top is not a cap.
+        let flat: Vec<[f64; 2]> = (0..40).map(|i| [i as f64 * 0.1, 2.0]).collect();
+        assert!(cap_radius(&flat, 0.1, 0.75).is_none_or(|r| r > 100.0));
     }
 
     #[test]
