@@ -9,7 +9,7 @@
 //! P = P_bed − G (y − bed) over the interior fluid (away from the side walls by a fifth of
 //! the width, every depth); the metrics are the fit's G over ρ0 g (within 2%) and its bed
 //! pressure P_bed over ρ0 g H (within 3%), both averaged over the last 10 s, and the largest
-//! departure of G over the whole run after the first second (within 3%). `--quick`:
+//! departure of G in any snapshot from 10 s to the end (within 2%). `--quick`:
 //! dx = 0.05 m to 20 s, the same tolerances.
 
 use super::hydrostatic::{outside, Tank};
@@ -36,15 +36,16 @@ pub const QUICK: (f64, f64) = (0.05, 20.0);
 pub const INTERVAL: f64 = 1.0;
 /// The averages are over the snapshots of this last stretch of the run (s).
 pub const LAST: f64 = 10.0;
-/// The start-up (s) left out of the largest departure.
-pub const SETTLE: f64 = 1.0;
+/// The start-up (s) left out of the largest departure: released from the hydrostatic
+/// lattice, the gradient overshoots by about 3% in the first seconds and relaxes over tens
+/// of seconds (1.7% at 10 s at dx = 0.025 m, 1.8% at dx = 0.05 m).
+pub const SETTLE: f64 = 10.0;
 /// Relative tolerance of the pressure gradient.
 pub const GRADIENT_TOLERANCE: f64 = 0.02;
 /// Relative tolerance of the bed pressure.
 pub const BED_TOLERANCE: f64 = 0.03;
-/// Largest departure of the gradient allowed at any time after the first second: the
-/// start-up from the lattice overshoots by about 2% for a few seconds at dx = 0.05 m.
-pub const WORST_TOLERANCE: f64 = 0.03;
+/// Largest departure of the gradient allowed at any time after [`SETTLE`].
+pub const WORST_TOLERANCE: f64 = 0.02;
 
 /// A least-squares line P = bed_pressure − gradient (y − bed) through the interior fluid.
 #[derive(Clone, Copy, Debug, PartialEq)]
