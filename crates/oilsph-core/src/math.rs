@@ -44,3 +44,26 @@ pub fn vertical(v: Vector) -> Real {
 pub fn cell_volume(dx: Real) -> Real {
     dx.powi(DIM as i32)
 }
+
+/// Solves the 3 × 3 system m x = r by Cramer's rule; `None` if it is (nearly) singular.
+pub fn solve3(m: [[f64; 3]; 3], r: [f64; 3]) -> Option<[f64; 3]> {
+    let det = |a: &[[f64; 3]; 3]| {
+        a[0][0] * (a[1][1] * a[2][2] - a[1][2] * a[2][1])
+            - a[0][1] * (a[1][0] * a[2][2] - a[1][2] * a[2][0])
+            + a[0][2] * (a[1][0] * a[2][1] - a[1][1] * a[2][0])
+    };
+    let d = det(&m);
+    let scale = m.iter().flatten().map(|v| v.abs()).fold(0.0, f64::max);
+    if d.is_nan() || d.abs() <= 1e-12 * scale.powi(3) {
+        return None;
+    }
+    let mut x = [0.0; 3];
+    for (k, xk) in x.iter_mut().enumerate() {
+        let mut a = m;
+        for row in 0..3 {
+            a[row][k] = r[row];
+        }
+        *xk = det(&a) / d;
+    }
+    Some(x)
+}

@@ -55,6 +55,30 @@ pub struct Tank {
     pub rho_g: f64,
 }
 
+impl Tank {
+    /// The tank of `case`: its `water` rectangle, the interior away from the side walls by a
+    /// fifth of the width, ρ0 g of the water.
+    pub fn from_case(case: &oilsph_io::case_file::LoadedCase) -> anyhow::Result<Self> {
+        let water = region(case, "water", ShapeKind::Rectangle)?;
+        let (min, max) = (water.min.unwrap_or_default(), water.max.unwrap_or_default());
+        let width = max[0] - min[0];
+        Ok(Tank {
+            bed: min[1],
+            depth: max[1] - min[1],
+            x_lo: min[0] + 0.2 * width,
+            x_hi: max[0] - 0.2 * width,
+            left: min[0],
+            right: max[0],
+            rho_g: phase_rho0(case, "water")? * gravity(case),
+        })
+    }
+
+    /// Its width (m).
+    pub fn width(&self) -> f64 {
+        self.right - self.left
+    }
+}
+
 /// Mean pressure of the interior fluid particles with |y − y0| < `half`, or `None` if none.
 pub fn band_pressure(s: &ParticleState, tank: &Tank, y0: f64, half: f64) -> Option<f64> {
     let (mut sum, mut n) = (0.0, 0usize);
@@ -134,20 +158,10 @@ fn run(ctx: &Context) -> anyhow::Result<Outcome> {
         ],
         "run",
     )?;
-    let water = region(&run.case, "water", ShapeKind::Rectangle)?;
-    let (min, max) = (water.min.unwrap_or_default(), water.max.unwrap_or_default());
-    let width = max[0] - min[0];
+    let tank = Tank::from_case(&run.case)?;
+    let width = tank.width();
     let rho0 = phase_rho0(&run.case, "water")?;
     let g = gravity(&run.case);
-    let tank = Tank {
-        bed: min[1],
-        depth: max[1] - min[1],
-        x_lo: min[0] + 0.2 * width,
-        x_hi: max[0] - 0.2 * width,
-        left: min[0],
-        right: max[0],
-        rho_g: rho0 * g,
-    };
     let end = run.case.spec.time.end;
     let t_avg = AVERAGE_FROM * end;
     let states = non_empty(

@@ -227,33 +227,11 @@ pub fn cap_radius(pos: &[[f64; 2]], dx: f64, depth: f64) -> Option<f64> {
             v[i] += basis[i] * rhs;
         }
     }
-    let [d, e, f] = solve3(m, v)?;
+    let [d, e, f] = oilsph_core::math::solve3(m, v)?;
     let (cu, cw) = (-0.5 * d, -0.5 * e);
     let r2 = cu * cu + cw * cw - f;
     // A cap: the centre lies below the top.
     (r2 > 0.0 && cw < 0.0).then(|| r2.sqrt())
-}
-
-/// Solves the 3 × 3 system m x = v by Cramer's rule (`None` if singular).
-fn solve3(m: [[f64; 3]; 3], v: [f64; 3]) -> Option<[f64; 3]> {
-    let det = |a: [[f64; 3]; 3]| {
-        a[0][0] * (a[1][1] * a[2][2] - a[1][2] * a[2][1])
-            - a[0][1] * (a[1][0] * a[2][2] - a[1][2] * a[2][0])
-            + a[0][2] * (a[1][0] * a[2][1] - a[1][1] * a[2][0])
-    };
-    let d = det(m);
-    if d.abs() < 1e-300 {
-        return None;
-    }
-    let mut out = [0.0; 3];
-    for (c, o) in out.iter_mut().enumerate() {
-        let mut a = m;
-        for r in 0..3 {
-            a[r][c] = v[r];
-        }
-        *o = det(a) / d;
-    }
-    Some(out)
 }
 
 /// Compares the diagnostics `diag` with the law (a pure function of the table).

@@ -14,10 +14,8 @@
 
 use super::hydrostatic::{outside, Tank};
 use super::{
-    gravity, non_empty, phase_rho0, region, run_shipped, snapshot_states, Context, Entry, Metric,
-    Outcome, PlotSpec, Series,
+    non_empty, run_shipped, snapshot_states, Context, Entry, Metric, Outcome, PlotSpec, Series,
 };
-use oilsph_core::case::ShapeKind;
 use oilsph_io::state::ParticleState;
 
 /// The registry entry.
@@ -120,19 +118,8 @@ fn run_model(
         ],
         model,
     )?;
-    let water = region(&run.case, "water", ShapeKind::Rectangle)?;
-    let (min, max) = (water.min.unwrap_or_default(), water.max.unwrap_or_default());
-    let width = max[0] - min[0];
-    let rho_g = phase_rho0(&run.case, "water")? * gravity(&run.case);
-    let tank = Tank {
-        bed: min[1],
-        depth: max[1] - min[1],
-        x_lo: min[0] + 0.2 * width,
-        x_hi: max[0] - 0.2 * width,
-        left: min[0],
-        right: max[0],
-        rho_g,
-    };
+    let tank = Tank::from_case(&run.case)?;
+    let rho_g = tank.rho_g;
     let states = non_empty(
         snapshot_states(&run, 0.0, f64::INFINITY)?,
         "still-water snapshots",
