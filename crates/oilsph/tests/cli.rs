@@ -381,8 +381,8 @@ fn issue_16_a_locked_output_folder_is_refused_and_a_stale_lock_taken_over() {
     }
 }
 
-/// The issue's reproducers: each was killed by the allocator (exit 134) or asked for more
-/// than the machine has. Each is now refused with exit 2, a message naming the key, and
+/// Cases too large for memory: each was once killed by the allocator (exit 134) or asked
+/// for more than the machine has. Each is now refused with exit 2, a message naming the key, and
 /// the fix, before any particle is built.
 #[test]
 fn issue_16_a_case_too_large_for_memory_is_refused_before_allocating() {
@@ -460,7 +460,8 @@ fn issue_16_check_prints_the_memory_estimate() {
     );
 }
 
-/// The issue's message defects: each says what was expected, in the case's words.
+/// Messages that once spoke the deserialiser's words: each says what was expected, in the
+/// case's words.
 #[test]
 fn issue_16_messages_say_what_was_expected_in_the_case_words() {
     let case = case_path("dam_break_2d");

@@ -1,4 +1,4 @@
-//! Property-based fuzzing of the case input (issue 16): mutate the shipped cases one value
+//! Property-based fuzzing of the case input: mutate the shipped cases one value
 //! at a time (absurd numbers, NaN and infinities, wrong types, deleted keys, huge counts)
 //! and run `oilsph check` on each. It must never panic or be killed: it exits 0 (valid),
 //! 1 (its trial steps went unstable) or 2 (bad input, with a `fix:`), and no run may grow

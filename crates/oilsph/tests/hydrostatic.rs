@@ -192,7 +192,7 @@ fn still_adami_tank(text: &str) {
     );
 }
 
-/// Issue 16: still water drifted away from hydrostatic (dP/dy 0.95 ρ0 g after 10 s, 0.76
+/// Still water drifted away from hydrostatic (dP/dy 0.95 ρ0 g after 10 s, 0.76
 /// after 100 s at dx = 0.05 m) because the Shepard filter flattened the profile where the
 /// kernel is cut. `oilsph validate still_water --quick` (dx = 0.05 m, 20 s, dynamic and
 /// Adami walls) must pass: the plain filter gives 0.89 ρ0 g at 20 s and fails it.

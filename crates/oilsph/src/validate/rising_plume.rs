@@ -8,7 +8,7 @@
 //! top, over the time until the law's top reaches 1.5 R below the water surface (or the end
 //! time). A disc released from rest cannot follow a law that moves at full speed from
 //! t = 0 (its acceleration is at most g (ρ_w − ρ_o)/(ρ_w + ρ_o), so it lags by ≥ 0.34 m),
-//! so the metrics (issue 13) are:
+//! so the metrics are:
 //!
 //! - `top_mae`: the MAE against the law from t = 0, information only, beside the paper's
 //!   0.1434 m;
@@ -176,16 +176,8 @@ fn virtual_origin(top: &Curve, p: &Plume) -> (f64, f64) {
 
 /// The least-squares slope of `c` over [a, b] (NaN with fewer than 2 points).
 pub fn slope(c: &Curve, a: f64, b: f64) -> f64 {
-    let w = stats::window(c, a, b);
-    let n = w.len() as f64;
-    if w.len() < 2 {
-        return f64::NAN;
-    }
-    let mt = w.iter().map(|p| p.0).sum::<f64>() / n;
-    let mz = w.iter().map(|p| p.1).sum::<f64>() / n;
-    let stt: f64 = w.iter().map(|p| (p.0 - mt).powi(2)).sum();
-    let stz: f64 = w.iter().map(|p| (p.0 - mt) * (p.1 - mz)).sum();
-    stz / stt
+    let (t, z): (Vec<f64>, Vec<f64>) = stats::window(c, a, b).into_iter().unzip();
+    oilsph_core::waves::analysis::linear_fit(&t, &z).map_or(f64::NAN, |(s, _)| s)
 }
 
 /// The radius of curvature (m) of the top of the oil in one snapshot: the highest oil

@@ -16,6 +16,7 @@ use super::hydrostatic::{outside, Tank};
 use super::{
     non_empty, run_shipped, snapshot_states, Context, Entry, Metric, Outcome, PlotSpec, Series,
 };
+use oilsph_core::waves::analysis::linear_fit;
 use oilsph_io::state::ParticleState;
 
 /// The registry entry.
@@ -57,25 +58,17 @@ pub struct Fit {
 /// The fit over the interior fluid particles of `s`, or `None` with fewer than 3 or no
 /// spread in height.
 pub fn fit(s: &ParticleState, tank: &Tank) -> Option<Fit> {
-    let pts: Vec<(f64, f64)> = (0..s.len())
+    let (ys, ps): (Vec<f64>, Vec<f64>) = (0..s.len())
         .filter(|&i| s.is_fluid(i) && s.pos[i][0] > tank.x_lo && s.pos[i][0] < tank.x_hi)
         .map(|i| (s.pos[i][1] - tank.bed, s.press[i]))
-        .collect();
-    if pts.len() < 3 {
+        .unzip();
+    if ys.len() < 3 {
         return None;
     }
-    let n = pts.len() as f64;
-    let my = pts.iter().map(|p| p.0).sum::<f64>() / n;
-    let mp = pts.iter().map(|p| p.1).sum::<f64>() / n;
-    let syy: f64 = pts.iter().map(|p| (p.0 - my).powi(2)).sum();
-    let syp: f64 = pts.iter().map(|p| (p.0 - my) * (p.1 - mp)).sum();
-    if syy <= 0.0 {
-        return None;
-    }
-    let slope = syp / syy;
+    let (slope, intercept) = linear_fit(&ys, &ps)?;
     Some(Fit {
         gradient: -slope,
-        bed_pressure: mp - slope * my,
+        bed_pressure: intercept,
     })
 }
 
