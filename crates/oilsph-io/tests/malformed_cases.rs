@@ -1565,6 +1565,27 @@ end = 0.1
         stage: Stage::Validate,
         expect: &["wavemaker.phase", "is not used by wave = \"solitary\""],
     },
+
+    wavemaker_third_order: Row {
+        text: flume!("[wavemaker]\nwall = 0\nwave = \"regular\"\nheight = 0.1\nperiod = 1.2\ndepth = 0.4\norder = 3\n"),
+        overrides: &[],
+        stage: Stage::Validate,
+        expect: &["wavemaker.order", "must be 1 or 2, got 3"],
+    },
+
+    wavemaker_order_with_a_stroke: Row {
+        text: flume!("[wavemaker]\nwall = 0\nwave = \"regular\"\nstroke = 0.1\nperiod = 1.2\norder = 2\n"),
+        overrides: &[],
+        stage: Stage::Validate,
+        expect: &["wavemaker.order", "not with stroke"],
+    },
+
+    wavemaker_order_of_a_solitary_wave: Row {
+        text: flume!("[wavemaker]\nwall = 0\nwave = \"solitary\"\nheight = 0.1\ndepth = 0.4\norder = 2\n"),
+        overrides: &[],
+        stage: Stage::Validate,
+        expect: &["wavemaker.order", "is not used by wave = \"solitary\""],
+    },
 }
 
 #[test]

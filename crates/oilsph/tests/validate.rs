@@ -1,11 +1,12 @@
 //! `oilsph validate` end to end: the list, bad names, and the quick dam break writing a
 //! passing report, metrics.json and a PNG plot (run from a folder without the repository, as
-//! the cases and reference data are built into the binary).
+//! the cases and reference data are built into the binary); the quick floating box in
+//! piston waves following the measurements of Ren et al. (2015).
 
 mod common;
 use common::{oilsph, scratch};
 
-const NAMES: [&str; 13] = [
+const NAMES: [&str; 14] = [
     "dam_break",
     "hydrostatic",
     "hysing_tc1",
@@ -19,6 +20,7 @@ const NAMES: [&str; 13] = [
     "ting_kirby_spilling",
     "heave_decay",
     "moored_float",
+    "floating_box_piston",
 ];
 
 #[test]
@@ -125,4 +127,50 @@ fn quick_dam_break_passes_and_writes_its_report() {
     assert_eq!(&png[12..16], b"IHDR");
     assert_eq!(u32::from_be_bytes(png[16..20].try_into().unwrap()), 960);
     assert_eq!(u32::from_be_bytes(png[20..24].try_into().unwrap()), 640);
+}
+
+/// A box of relative density 0.5 free in surge, heave and roll, in waves from a
+/// second-order piston (dx = 0.02 m, the first 4 s): its motion follows the measured one
+/// with the quick limits of the validation (RMSE and correlation of each series), which a
+/// box of relative density 0.7 (heave 55 mm), a locked roll (9.5°) or the roll's sign
+/// turned (correlation −0.88) do not meet.
+#[test]
+fn quick_floating_box_follows_the_measured_motion() {
+    let dir = scratch("validate_floating_box_piston");
+    let out_dir = dir.join("report");
+    let out = oilsph()
+        .args([
+            "validate",
+            "floating_box_piston",
+            "--quick",
+            "--quiet",
+            "--out",
+        ])
+        .arg(&out_dir)
+        .output()
+        .unwrap();
+    let stdout = String::from_utf8_lossy(&out.stdout);
+    let json: serde_json::Value = serde_json::from_str(
+        &std::fs::read_to_string(out_dir.join("metrics.json"))
+            .unwrap_or_else(|e| panic!("{e}\n{stdout}\n{}", String::from_utf8_lossy(&out.stderr))),
+    )
+    .unwrap();
+    let metrics = json["metrics"].as_array().unwrap();
+    let value = |name: &str| {
+        let m = metrics
+            .iter()
+            .find(|m| m["name"] == name)
+            .unwrap_or_else(|| panic!("no metric {name}: {json}"));
+        assert_eq!(m["pass"], true, "{m}");
+        m["value"].as_f64().unwrap()
+    };
+    for series in ["surge", "heave", "roll"] {
+        let rmse = value(&format!("{series}_rmse"));
+        let corr = value(&format!("{series}_correlation"));
+        assert!(rmse > 0.0 && corr <= 1.0, "{series}: {rmse} {corr}");
+    }
+    assert_eq!(out.status.code(), Some(0), "{stdout}");
+    for plot in ["surge.png", "heave.png", "roll.png"] {
+        assert!(out_dir.join(plot).is_file(), "{plot}");
+    }
 }

@@ -93,6 +93,11 @@ pub struct WavemakerSpec {
     /// brings in smoothly (a phase without a ramp makes the paddle jump at the start).
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub phase: Option<Real>,
+    /// Regular with `height`: the order of the generation, 1 (linear, Biesel's stroke; the
+    /// default) or 2 (Madsen's second-order correction, which keeps a steep wave free of a
+    /// spurious free second harmonic).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub order: Option<u32>,
     /// Full stroke S (m) of a regular motion, instead of `height`.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub stroke: Option<Real>,

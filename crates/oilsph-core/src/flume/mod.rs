@@ -148,7 +148,7 @@ pub fn wavemaker(
     }
     // Keys each motion uses; the others must be absent.
     let used: &[&str] = match kind {
-        WaveKind::Regular => &["height", "period", "depth", "stroke", "phase"],
+        WaveKind::Regular => &["height", "period", "depth", "stroke", "phase", "order"],
         WaveKind::Cnoidal | WaveKind::StreamFunction => &["height", "period", "depth"],
         WaveKind::Solitary => &["height", "depth"],
         WaveKind::Table => &["table", "samples"],
@@ -159,6 +159,7 @@ pub fn wavemaker(
         ("depth", w.depth.is_some()),
         ("stroke", w.stroke.is_some()),
         ("phase", w.phase.is_some()),
+        ("order", w.order.is_some()),
         ("table", w.table.is_some()),
         ("samples", w.samples.is_some()),
     ];
@@ -232,9 +233,20 @@ pub fn wavemaker(
                     let h = height()?;
                     let d = depth()?;
                     let lin = LinearWave::new(period, d, g()?).map_err(|e| wave_error(e, kind))?;
-                    let m = RegularPaddle::from_height(h, period, d, g()?)
-                        .map_err(|e| wave_error(e, kind))?;
-                    let what = format!(
+                    let order = w.order.unwrap_or(1);
+                    let m = match order {
+                        1 => RegularPaddle::from_height(h, period, d, g()?),
+                        2 => RegularPaddle::second_order(h, period, d, g()?),
+                        other => {
+                            return Err(CaseError::new(
+                                "wavemaker.order",
+                                format!("must be 1 or 2, got {other}"),
+                                "use order = 1 (linear generation) or order = 2 (Madsen's second-order piston)",
+                            ))
+                        }
+                    }
+                    .map_err(|e| wave_error(e, kind))?;
+                    let mut what = format!(
                         "regular wave H = {h} m, T = {period} s, d = {d} m: L = {:.4} m, kd = {:.3} \
                          (linear theory), stroke S = {:.4} m (Biesel H/S = {:.4})",
                         lin.length,
@@ -242,9 +254,22 @@ pub fn wavemaker(
                         m.stroke,
                         lin.biesel_ratio()
                     );
+                    if order == 2 {
+                        what.push_str(&format!(
+                            ", second harmonic {:.3e} m (Madsen's second order)",
+                            m.second
+                        ));
+                    }
                     (m, what)
                 }
                 (None, Some(s)) => {
+                    if w.order.is_some() {
+                        return Err(CaseError::new(
+                            "wavemaker.order",
+                            "is used with height, not with stroke".to_string(),
+                            "give height and depth with order = 2, or remove order",
+                        ));
+                    }
                     if !(s.is_finite() && s >= 0.0) {
                         return Err(CaseError::new(
                             "wavemaker.stroke",

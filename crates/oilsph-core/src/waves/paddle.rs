@@ -206,15 +206,19 @@ fn check_steps(steps: usize) -> Result<(), WaveError> {
     Ok(())
 }
 
-/// Regular (sinusoidal) piston motion X = (S/2) sin(σt + φ).
+/// Regular piston motion X = (S/2) sin(σt + φ) + a₂ sin 2(σt + φ): linear (a₂ = 0) or with
+/// Madsen's second-order correction ([`RegularPaddle::second_order`]).
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct RegularPaddle {
-    /// Full stroke S (m); the paddle moves between −S/2 and +S/2.
+    /// Full stroke S (m) of the first harmonic; the paddle moves between −S/2 and +S/2 when
+    /// a₂ = 0.
     pub stroke: f64,
     /// Angular frequency σ = 2π/T (rad s⁻¹).
     pub omega: f64,
     /// Phase φ (rad).
     pub phase: f64,
+    /// Amplitude a₂ (m) of the second harmonic sin 2(σt + φ); 0 for linear generation.
+    pub second: f64,
 }
 
 impl RegularPaddle {
@@ -236,6 +240,7 @@ impl RegularPaddle {
             stroke,
             omega: 2.0 * PI / period,
             phase: 0.0,
+            second: 0.0,
         })
     }
 
@@ -256,6 +261,32 @@ impl RegularPaddle {
         Self::from_stroke(wave.piston_stroke(height), period)
     }
 
+    /// Motion generating a wave of height H (m) and period T (s) in depth d (m) to second
+    /// order (Madsen 1971): the first harmonic of [`RegularPaddle::from_height`] and
+    ///
+    /// a₂ = (H² / 32 d) (3 cosh kd / sinh³ kd − 2 / m₁),  m₁ = (H/S)_Biesel,
+    ///
+    /// which cancels the free second harmonic that a sinusoidal piston sheds beside the bound
+    /// one of the Stokes wave (O. S. Madsen 1971, *On the generation of long waves*, J.
+    /// Geophys. Res. 76, 8672–8683; the form of DualSPHysics' piston generation, Altomare
+    /// et al. 2017, Coast. Eng. 127, 37–54).
+    ///
+    /// # Errors
+    ///
+    /// [`WaveError::InvalidParameter`] for non-finite or non-positive inputs.
+    pub fn second_order(height: f64, period: f64, depth: f64, g: f64) -> Result<Self, WaveError> {
+        positive("height", height)?;
+        let wave = LinearWave::new(period, depth, g)?;
+        let kd = wave.kd();
+        let m1 = wave.biesel_ratio();
+        let second =
+            height * height / (32.0 * depth) * (3.0 * kd.cosh() / kd.sinh().powi(3) - 2.0 / m1);
+        Ok(Self {
+            second,
+            ..Self::from_stroke(wave.piston_stroke(height), period)?
+        })
+    }
+
     /// Period T = 2π/σ (s).
     pub fn period(&self) -> f64 {
         2.0 * PI / self.omega
@@ -264,10 +295,12 @@ impl RegularPaddle {
 
 impl PaddleMotion for RegularPaddle {
     fn position(&self, t: f64) -> f64 {
-        0.5 * self.stroke * (self.omega * t + self.phase).sin()
+        let a = self.omega * t + self.phase;
+        0.5 * self.stroke * a.sin() + self.second * (2.0 * a).sin()
     }
     fn velocity(&self, t: f64) -> f64 {
-        0.5 * self.stroke * self.omega * (self.omega * t + self.phase).cos()
+        let a = self.omega * t + self.phase;
+        self.omega * (0.5 * self.stroke * a.cos() + 2.0 * self.second * (2.0 * a).cos())
     }
 }
 
@@ -891,6 +924,37 @@ mod tests {
         assert!(derivative_error(&p, 0.0, 3.0 * t, 997) < 1e-6);
         assert!(RegularPaddle::from_stroke(-1.0, 1.0).is_err());
         assert!(RegularPaddle::from_height(0.05, 0.0, 0.4, G).is_err());
+    }
+
+    #[test]
+    fn second_order_piston_of_ren_et_al() {
+        // H = 0.1 m, T = 1.2 s, d = 0.4 m (Ren et al. 2015's flume): first-harmonic amplitude
+        // 4.03 cm and second harmonic −0.31 mm, the motion DualSPHysics' second-order piston
+        // writes for this case (as reported by SPHExample's floating-waves example).
+        let (h, t, d) = (0.1, 1.2, 0.4);
+        let lin = RegularPaddle::from_height(h, t, d, G).unwrap();
+        let p = RegularPaddle::second_order(h, t, d, G).unwrap();
+        assert_eq!(p.stroke, lin.stroke);
+        assert_eq!(lin.second, 0.0);
+        assert!(
+            (0.5 * p.stroke - 0.0403).abs() < 5e-5,
+            "a1 = {}",
+            0.5 * p.stroke
+        );
+        assert!((p.second + 0.00031).abs() < 5e-6, "a2 = {}", p.second);
+        // By hand: kd from σ² = g k tanh kd, then the bracket.
+        let w = LinearWave::new(t, d, G).unwrap();
+        let kd = w.kd();
+        let m1 = 2.0 * ((2.0 * kd).cosh() - 1.0) / ((2.0 * kd).sinh() + 2.0 * kd);
+        let a2 = h * h / (32.0 * d) * (3.0 * kd.cosh() / kd.sinh().powi(3) - 2.0 / m1);
+        assert!((p.second - a2).abs() < 1e-15);
+        // X = a1 sin σt + a2 sin 2σt and U its derivative, phase included.
+        let q = p.with_phase(0.3);
+        let s = 2.0 * PI / t;
+        let x = 0.5 * p.stroke * (s * 0.7 + 0.3).sin() + a2 * (2.0 * (s * 0.7 + 0.3)).sin();
+        assert!((q.position(0.7) - x).abs() < 1e-15);
+        assert!(derivative_error(&q, 0.0, 3.0 * t, 997) < 1e-6);
+        assert!(RegularPaddle::second_order(0.0, t, d, G).is_err());
     }
 
     #[test]

@@ -14,6 +14,7 @@
 //! error and extremes of curves. See `docs/validation.md`.
 
 pub mod dam_break;
+pub mod floating_box_piston;
 pub mod heave_decay;
 pub mod hydrostatic;
 pub mod hysing_tc1;
@@ -256,6 +257,7 @@ pub fn registry() -> Vec<Entry> {
         waves::TING_KIRBY,
         heave_decay::ENTRY,
         moored_float::ENTRY,
+        floating_box_piston::ENTRY,
     ]
 }
 
@@ -280,6 +282,10 @@ const REFERENCE: &[(&str, &str)] = &[
     (
         "hysing2009_scalar_benchmarks.csv",
         include_str!("../../../../data/reference/hysing2009_scalar_benchmarks.csv"),
+    ),
+    (
+        "ren2015_floating_box_piston_waves.csv",
+        include_str!("../../../../data/reference/ren2015_floating_box_piston_waves.csv"),
     ),
 ];
 

@@ -82,6 +82,48 @@ pub fn window(curve: &Curve, t0: f64, t1: f64) -> Vec<(f64, f64)> {
         .collect()
 }
 
+/// How well `curve` follows measured `points`: `curve` interpolated linearly at each point's
+/// time in `[t0, t1]` (points outside the curve's time range are left out).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Agreement {
+    /// Root-mean-square error, √(mean (y − y_ref)²).
+    pub rmse: f64,
+    /// Pearson's correlation coefficient of y and y_ref (NaN when either is constant).
+    pub correlation: f64,
+    /// Number of points compared.
+    pub count: usize,
+}
+
+/// The [`Agreement`] of `curve` with `points` (in any time order) over `[t0, t1]`; `None`
+/// when no point is in range.
+pub fn agreement(curve: &Curve, points: &[(f64, f64)], t0: f64, t1: f64) -> Option<Agreement> {
+    let pairs: Vec<(f64, f64)> = points
+        .iter()
+        .filter(|p| p.0 >= t0 && p.0 <= t1)
+        .filter_map(|&(t, r)| interp(curve, t).map(|y| (y, r)))
+        .collect();
+    if pairs.is_empty() {
+        return None;
+    }
+    let n = pairs.len() as f64;
+    let rmse = (pairs.iter().map(|(y, r)| (y - r).powi(2)).sum::<f64>() / n).sqrt();
+    let (my, mr) = (
+        pairs.iter().map(|p| p.0).sum::<f64>() / n,
+        pairs.iter().map(|p| p.1).sum::<f64>() / n,
+    );
+    let (mut syy, mut srr, mut syr) = (0.0, 0.0, 0.0);
+    for (y, r) in &pairs {
+        syy += (y - my).powi(2);
+        srr += (r - mr).powi(2);
+        syr += (y - my) * (r - mr);
+    }
+    Some(Agreement {
+        rmse,
+        correlation: syr / (syy * srr).sqrt(),
+        count: pairs.len(),
+    })
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -115,6 +157,22 @@ mod tests {
         assert_eq!(mae(&longer, &C), Some((0.5, 2)));
         assert_eq!(mae_window(&longer, &C, 1.0, 3.0), Some((1.0, 1)));
         assert_eq!(mae(&[(5.0, 1.0)], &C), None);
+    }
+
+    #[test]
+    fn agreement_of_a_curve_with_points() {
+        // y = t on [0, 4]; points y_ref = 2 t + 1 at t = 1, 2, 3 and one outside.
+        let line = [(0.0, 0.0), (4.0, 4.0)];
+        let pts = [(3.0, 7.0), (1.0, 3.0), (2.0, 5.0), (9.0, 0.0)];
+        let a = agreement(&line, &pts, 0.0, 10.0).unwrap();
+        assert_eq!(a.count, 3);
+        // Errors −2, −3, −4: rms √(29/3); perfectly correlated.
+        assert!((a.rmse - (29.0f64 / 3.0).sqrt()).abs() < 1e-12, "{a:?}");
+        assert!((a.correlation - 1.0).abs() < 1e-12);
+        let down: Vec<_> = pts.iter().map(|&(t, r)| (t, -r)).collect();
+        assert!((agreement(&line, &down, 0.0, 10.0).unwrap().correlation + 1.0).abs() < 1e-12);
+        assert_eq!(agreement(&line, &pts, 1.5, 2.5).unwrap().count, 1);
+        assert_eq!(agreement(&line, &pts, 5.0, 8.0), None);
     }
 
     #[test]
