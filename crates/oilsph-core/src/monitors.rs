@@ -33,19 +33,23 @@ pub enum Monitor {
     Line {
         /// Name.
         name: String,
-        /// x of the line (m).
+        /// x of the line (m), as built.
         x: Real,
         /// Phases reported.
         phases: Vec<u8>,
+        /// The body it moves with, if any.
+        follow: Option<String>,
     },
     /// A zone.
     Zone {
         /// Name.
         name: String,
-        /// The polygon (m).
+        /// The polygon (m), as built.
         polygon: Vec<Vector>,
         /// Phases reported.
         phases: Vec<u8>,
+        /// The body it moves with, if any.
+        follow: Option<String>,
     },
     /// The slick of each phase.
     Slick {
@@ -65,6 +69,14 @@ impl Monitor {
             Monitor::Line { name, .. }
             | Monitor::Zone { name, .. }
             | Monitor::Slick { name, .. } => name,
+        }
+    }
+
+    /// The body it moves with, if any.
+    pub fn follow(&self) -> Option<&str> {
+        match self {
+            Monitor::Line { follow, .. } | Monitor::Zone { follow, .. } => follow.as_deref(),
+            Monitor::Slick { .. } => None,
         }
     }
 
@@ -99,7 +111,7 @@ impl Monitor {
 
     /// One line for `oilsph check`.
     pub fn summary(&self) -> String {
-        match self {
+        let line = match self {
             Monitor::Line { name, x, .. } => format!("monitor {name}: line x = {x} m"),
             Monitor::Zone { name, polygon, .. } => {
                 format!("monitor {name}: zone of {} vertices", polygon.len())
@@ -107,6 +119,10 @@ impl Monitor {
             Monitor::Slick { name, quantile, .. } => {
                 format!("monitor {name}: slick at the free surface, edges at the {quantile} mass fractions")
             }
+        };
+        match self.follow() {
+            Some(b) => format!("{line}, moving with body {b}"),
+            None => line,
         }
     }
 }
@@ -117,6 +133,7 @@ pub fn resolve(
     params: &SphParams,
     lo: Vector,
     hi: Vector,
+    bodies: &[&str],
 ) -> Result<Vec<Monitor>, CaseError> {
     let mut out: Vec<Monitor> = Vec::new();
     let names: Vec<String> = params.phases.iter().map(|p| p.name.clone()).collect();
@@ -137,8 +154,8 @@ pub fn resolve(
             ));
         }
         let used: &[&str] = match m.kind {
-            MonitorKind::Line => &["x"],
-            MonitorKind::Zone => &["points", "min", "max"],
+            MonitorKind::Line => &["x", "follow"],
+            MonitorKind::Zone => &["points", "min", "max", "follow"],
             MonitorKind::Slick => &["quantile"],
         };
         for (key, is) in [
@@ -147,6 +164,7 @@ pub fn resolve(
             ("min", m.min.is_some()),
             ("max", m.max.is_some()),
             ("quantile", m.quantile.is_some()),
+            ("follow", m.follow.is_some()),
         ] {
             if is && !used.contains(&key) {
                 return Err(CaseError::new(
@@ -175,6 +193,15 @@ pub fn resolve(
             }
         };
         let name = m.name.clone();
+        let follow = m.follow.clone();
+        if let Some(b) = &follow {
+            check(
+                bodies.contains(&b.as_str()),
+                f("follow"),
+                format!("no body is named \"{b}\""),
+                format!("name one of the case's bodies: {}", bodies.join(", ")),
+            )?;
+        }
         let monitor = match m.kind {
             MonitorKind::Line => {
                 let x = m.x.ok_or_else(|| {
@@ -193,7 +220,12 @@ pub fn resolve(
                     ),
                     "put the line inside the domain",
                 )?;
-                Monitor::Line { name, x, phases }
+                Monitor::Line {
+                    name,
+                    x,
+                    phases,
+                    follow,
+                }
             }
             MonitorKind::Zone => {
                 let polygon = match (&m.points, m.min, m.max) {
@@ -243,6 +275,7 @@ pub fn resolve(
                     name,
                     polygon,
                     phases,
+                    follow,
                 }
             }
             MonitorKind::Slick => {
@@ -284,8 +317,16 @@ pub fn columns(monitors: &[Monitor], phase_names: &[String]) -> Vec<String> {
 }
 
 /// Every monitor's values for the fluid particles of `p` (spacing `dx`, m), in the order
-/// of [`columns`].
-pub fn evaluate(monitors: &[Monitor], p: &Particles, dx: Real, n_phases: usize) -> Vec<Real> {
+/// of [`columns`]. `shift[k]` (m) translates monitor k from where it was built (the
+/// displacement of the body it follows; zero for a fixed one).
+pub fn evaluate(
+    monitors: &[Monitor],
+    shift: &[Vector],
+    p: &Particles,
+    dx: Real,
+    n_phases: usize,
+) -> Vec<Real> {
+    assert_eq!(monitors.len(), shift.len(), "one shift per monitor");
     let mut mass = vec![0.0; n_phases];
     for i in 0..p.len() {
         if p.kind[i] == Kind::Fluid {
@@ -306,14 +347,14 @@ pub fn evaluate(monitors: &[Monitor], p: &Particles, dx: Real, n_phases: usize) 
         Vec::new()
     };
     let mut out = Vec::new();
-    for m in monitors {
+    for (m, &d) in monitors.iter().zip(shift) {
         for &ph in m.phases() {
             let of_phase = (0..p.len()).filter(|&i| p.kind[i] == Kind::Fluid && p.phase[i] == ph);
             match m {
                 Monitor::Line { x, .. } => {
                     let (mut past, mut flux) = (0.0, 0.0);
                     for i in of_phase {
-                        let s = p.pos[i].x - x;
+                        let s = p.pos[i].x - (x + d.x);
                         if s > 0.0 {
                             past += p.mass[i];
                         }
@@ -325,7 +366,7 @@ pub fn evaluate(monitors: &[Monitor], p: &Particles, dx: Real, n_phases: usize) 
                 }
                 Monitor::Zone { polygon, .. } => {
                     let inside: Real = of_phase
-                        .filter(|&i| point_in_polygon(p.pos[i], polygon))
+                        .filter(|&i| point_in_polygon(p.pos[i] - d, polygon))
                         .map(|i| p.mass[i])
                         .sum();
                     out.push(share(inside, ph));
@@ -446,7 +487,13 @@ mod tests {
                 Vector::new(lo[0], hi[1]),
             ],
             phases: vec![0, 1],
+            follow: None,
         }
+    }
+
+    /// No shift for each of `n` monitors.
+    fn still(n: usize) -> Vec<Vector> {
+        vec![Vector::ZERO; n]
     }
 
     #[test]
@@ -465,7 +512,7 @@ mod tests {
                 ));
             }
         }
-        let v = evaluate(&zones, &p, DX, 2);
+        let v = evaluate(&zones, &still(zones.len()), &p, DX, 2);
         for ph in 0..2 {
             let sum: Real = (0..zones.len()).map(|z| v[2 * z + ph]).sum();
             assert!((sum - 1.0).abs() < 1e-12, "phase {ph}: {sum}");
@@ -475,12 +522,13 @@ mod tests {
             name: name.into(),
             polygon: pts.iter().map(|c| Vector::new(c[0], c[1])).collect(),
             phases: vec![0],
+            follow: None,
         };
         let halves = [
             tri("a", [[-1.0, -1.0], [5.0, -1.0], [5.0, 3.0]]),
             tri("b", [[-1.0, -1.0], [5.0, 3.0], [-1.0, 3.0]]),
         ];
-        let v = evaluate(&halves, &p, DX, 2);
+        let v = evaluate(&halves, &still(2), &p, DX, 2);
         assert!((v[0] + v[1] - 1.0).abs() < 1e-12);
         assert!(v[0] > 0.1 && v[1] > 0.1);
     }
@@ -492,8 +540,9 @@ mod tests {
             name: "boom".into(),
             x: 1.5,
             phases: vec![1],
+            follow: None,
         }];
-        let v = evaluate(&m, &p, DX, 2);
+        let v = evaluate(&m, &still(1), &p, DX, 2);
         // Oil: 20 slick particles of 8 kg/m, half past x = 1.5, and the drop past it.
         assert!((v[0] - (10.0 * 8.0 + 8.0) / (21.0 * 8.0)).abs() < 1e-12);
         // Flux: the slick's columns at 1.45 and 1.55 each weigh ½/dx; u = 0.5 m/s.
@@ -506,6 +555,42 @@ mod tests {
     }
 
     #[test]
+    fn a_monitor_that_follows_a_body_moves_with_its_shift() {
+        let p = flume();
+        let line = Monitor::Line {
+            name: "boom".into(),
+            x: 1.5,
+            phases: vec![1],
+            follow: Some("boom".into()),
+        };
+        let held = zone("held", [0.5, 0.9], [1.5, 1.3]);
+        let m = [line, held];
+        // Moved 0.3 m shoreward (and 0.2 m up, which a line ignores): the line stands at
+        // x = 1.8, past it 2 slick columns of 2 particles and the drop; the zone covers
+        // 0.8 ≤ x < 1.8, 1.1 ≤ y < 1.5: the slick's top row from x = 1.05 to 1.75 (8
+        // particles; as built it holds both rows from x = 1.05 to 1.45, 10).
+        let v = evaluate(
+            &m,
+            &[Vector::new(0.3, 0.2), Vector::new(0.3, 0.2)],
+            &p,
+            DX,
+            2,
+        );
+        assert!(
+            (v[0] - (2.0 * 2.0 * 8.0 + 8.0) / (21.0 * 8.0)).abs() < 1e-12,
+            "{}",
+            v[0]
+        );
+        assert!((v[3] - 8.0 * 8.0 / (21.0 * 8.0)).abs() < 1e-12, "{}", v[3]);
+        // Unshifted, the same monitors read as built.
+        let at_rest = evaluate(&m, &still(2), &p, DX, 2);
+        assert!((at_rest[0] - (10.0 * 8.0 + 8.0) / (21.0 * 8.0)).abs() < 1e-12);
+        assert!((at_rest[3] - 10.0 * 8.0 / (21.0 * 8.0)).abs() < 1e-12);
+        assert_eq!(m[0].follow(), Some("boom"));
+        assert!(m[0].summary().ends_with("moving with body boom"));
+    }
+
+    #[test]
     fn the_slick_is_the_oil_not_under_water() {
         let p = flume();
         let m = [Monitor::Slick {
@@ -513,7 +598,7 @@ mod tests {
             quantile: 0.01,
             phases: vec![1, 0],
         }];
-        let v = evaluate(&m, &p, DX, 2);
+        let v = evaluate(&m, &still(1), &p, DX, 2);
         // The drop under the water is covered; the slick is not.
         assert!((v[0] - 20.0 / 21.0).abs() < 1e-12, "{}", v[0]);
         assert!((v[1] - 1.95).abs() < 1e-12 && (v[2] - 1.05).abs() < 1e-12);

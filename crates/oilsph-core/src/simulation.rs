@@ -721,8 +721,23 @@ impl Simulation {
     /// The values of the case's monitors for the current state, in the order of
     /// [`crate::monitors::columns`].
     pub fn monitor_values(&self) -> Vec<Real> {
+        let bodies = &self.system.bodies;
+        let shift: Vec<Vector> = self
+            .case
+            .monitors
+            .iter()
+            .map(|m| {
+                m.follow()
+                    .and_then(|name| bodies.index(name))
+                    .map_or(Vector::ZERO, |k| {
+                        let b = &bodies.list[k];
+                        b.pose(self.time).apply(b.reference) - b.reference
+                    })
+            })
+            .collect();
         crate::monitors::evaluate(
             &self.case.monitors,
+            &shift,
             &self.particles,
             self.case.dx,
             self.case.params.phases.len(),

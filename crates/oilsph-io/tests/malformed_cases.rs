@@ -1552,6 +1552,13 @@ end = 0.1
         expect: &["monitors[0].phases", "unknown phase \"oil\"", "water"],
     },
 
+    monitor_following_no_body: Row {
+        text: BODY,
+        overrides: &["monitors.0.follow=\"float\""],
+        stage: Stage::Validate,
+        expect: &["monitors[0].follow", "no body is named \"float\"", "boom"],
+    },
+
     monitor_key_of_another_kind: Row {
         text: BODY,
         overrides: &["monitors.0.quantile=0.05"],

@@ -294,7 +294,16 @@ ea = 1.0e4
 #[test]
 fn a_moored_float_settles_about_the_offset_of_its_lines() {
     let force = 8.0;
-    let mut sim = parse(&moored(0.02, force, "[time]\nend = 3.0"));
+    // Two lines through the float as built: one moves with it, one stays (a line's
+    // columns are named by its x as built, so the fixed one is 5 cm off).
+    let monitors =
+        "[[monitors]]\nname = \"on_float\"\nkind = \"line\"\nx = 1.5\nfollow = \"float\"\n\
+                    [[monitors]]\nname = \"fixed\"\nkind = \"line\"\nx = 1.45\n";
+    let mut sim = parse(&moored(
+        0.02,
+        force,
+        &format!("[time]\nend = 3.0\n{monitors}"),
+    ));
     let expected = static_offset(&sim.bodies().moorings, force);
     assert!(expected > 0.01, "offset {expected}");
     let (mut sum, mut n) = (0.0, 0.0);
@@ -309,8 +318,27 @@ fn a_moored_float_settles_about_the_offset_of_its_lines() {
         (mean - expected).abs() < 0.05 * expected,
         "mean offset {mean} m, quasi-static lines {expected} m"
     );
-    // The tensions kept for the diagnostics are those of the lines at the body's pose.
+    // The line that follows the float stands at 1.5 m plus its drift; the other at 1.45 m.
     let b = body(&sim, "float").clone();
+    let drift = (b.state.position - b.reference).x;
+    let p = sim.checkpoint().particles;
+    let share_past = |x: f64| {
+        let (mut past, mut all) = (0.0, 0.0);
+        for i in 0..p.len() {
+            if p.kind[i] == oilsph_core::particles::Kind::Fluid {
+                all += p.mass[i];
+                if p.pos[i].x > x {
+                    past += p.mass[i];
+                }
+            }
+        }
+        past / all
+    };
+    let v = sim.monitor_values();
+    assert_eq!(v[0], share_past(1.5 + drift), "drift {drift}");
+    assert_eq!(v[2], share_past(1.45));
+    assert!(v[2] - v[0] > 0.01, "{v:?}");
+    // The tensions kept for the diagnostics are those of the lines at the body's pose.
     sim.compute_loads();
     for m in &sim.bodies().moorings {
         let at = m.fairlead + (b.state.position - b.reference);

@@ -64,4 +64,8 @@ pub struct MonitorSpec {
     /// Slick: the mass fraction left beyond the front (default 0.01).
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub quantile: Option<Real>,
+    /// Line or zone: the name of a body it moves with (translated by the displacement of
+    /// the body's reference point since it was built), e.g. a drifting boom.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub follow: Option<String>,
 }

@@ -315,7 +315,14 @@ impl Case {
             let gauges = crate::flume::gauges(g, &case, &mut summary)?;
             case.gauges = Some(gauges);
         }
-        case.monitors = crate::monitors::resolve(spec, &params, domain_min, domain_max)?;
+        let body_names: Vec<&str> = case
+            .walls
+            .iter()
+            .map(|w| w.name.as_str())
+            .chain(case.solids.iter().map(|s| s.name.as_str()))
+            .collect();
+        case.monitors =
+            crate::monitors::resolve(spec, &params, domain_min, domain_max, &body_names)?;
         for m in &case.monitors {
             summary.push(m.summary());
         }
