@@ -174,9 +174,12 @@ fn run(ctx: &Context) -> anyhow::Result<Outcome> {
     let mut metrics = Vec::new();
     let mut plots = Vec::new();
     let dx = run.info.dx;
-    for (limit, curve) in LIMITS.iter().zip(&ours) {
-        let measured = data.curve("t_s", limit.column)?;
-        let all = stats::agreement(curve, &measured, f64::NEG_INFINITY, f64::INFINITY).ok_or_else(
+    let measured_all: Vec<Vec<(f64, f64)>> = LIMITS
+        .iter()
+        .map(|l| data.curve("t_s", l.column))
+        .collect::<anyhow::Result<_>>()?;
+    for ((limit, curve), measured) in LIMITS.iter().zip(&ours).zip(&measured_all) {
+        let all = stats::agreement(curve, measured, f64::NEG_INFINITY, f64::INFINITY).ok_or_else(
             || anyhow!("the run (to t = {t_end} s) ends before the measurements begin"),
         )?;
         let last = measured
@@ -226,7 +229,7 @@ fn run(ctx: &Context) -> anyhow::Result<Outcome> {
         } else {
             Metric::info(&corr_name, &corr_text, all.correlation, "")
         });
-        if let Some(after) = stats::agreement(curve, &measured, AFTER_FIRST_WAVE, f64::INFINITY) {
+        if let Some(after) = stats::agreement(curve, measured, AFTER_FIRST_WAVE, f64::INFINITY) {
             metrics.push(Metric::info(
                 &format!("{}_rmse_after_first_wave", limit.name),
                 &format!("RMSE of the {} for t ≥ {AFTER_FIRST_WAVE} s", limit.name),
@@ -237,7 +240,7 @@ fn run(ctx: &Context) -> anyhow::Result<Outcome> {
         if limit.name == "surge" {
             let (ours_end, theirs) = (
                 stats::interp(curve, last).unwrap_or(f64::NAN),
-                stats::interp(&measured, last).unwrap_or(f64::NAN),
+                stats::interp(measured, last).unwrap_or(f64::NAN),
             );
             metrics.push(Metric::info(
                 "drift",
@@ -258,14 +261,13 @@ fn run(ctx: &Context) -> anyhow::Result<Outcome> {
                 y_label: format!("{} ({unit})", limit.name),
                 series: vec![
                     Series::line("oilsph", curve.clone()),
-                    Series::markers("Ren et al. (2015)", measured),
+                    Series::markers("Ren et al. (2015)", measured.clone()),
                 ],
             },
         ));
     }
     // How late we are: the lag τ that minimises the heave's RMSE of our curves read τ later.
-    let heave_measured = data.curve("t_s", LIMITS[1].column)?;
-    let lag = best_lag(&ours[1], &heave_measured, MAX_LAG);
+    let lag = best_lag(&ours[1], &measured_all[1], MAX_LAG);
     metrics.push(Metric::info(
         "lag",
         &format!(
@@ -274,11 +276,10 @@ fn run(ctx: &Context) -> anyhow::Result<Outcome> {
         lag,
         "s",
     ));
-    for (limit, curve) in LIMITS.iter().zip(&ours) {
-        let measured = data.curve("t_s", limit.column)?;
+    for ((limit, curve), measured) in LIMITS.iter().zip(&ours).zip(&measured_all) {
         if let Some(a) = stats::agreement(
             &shifted(curve, lag),
-            &measured,
+            measured,
             f64::NEG_INFINITY,
             f64::INFINITY,
         ) {
