@@ -299,8 +299,10 @@ impl PaddleMotion for RegularPaddle {
         0.5 * self.stroke * a.sin() + self.second * (2.0 * a).sin()
     }
     fn velocity(&self, t: f64) -> f64 {
+        // The first harmonic as the linear paddle has always computed it, so that a₂ = 0
+        // leaves its velocities bit for bit as they were.
         let a = self.omega * t + self.phase;
-        self.omega * (0.5 * self.stroke * a.cos() + 2.0 * self.second * (2.0 * a).cos())
+        0.5 * self.stroke * self.omega * a.cos() + 2.0 * self.second * self.omega * (2.0 * a).cos()
     }
 }
 
@@ -921,6 +923,14 @@ mod tests {
         assert!((p.period() - t).abs() < 1e-14);
         assert!((p.position(0.25 * t) - 0.5 * p.stroke).abs() < 1e-15);
         assert!((p.velocity(0.0) - 0.5 * p.stroke * 2.0 * PI / t).abs() < 1e-15);
+        // Linear generation is X = (S/2) sin(σt + φ), U = (S/2) σ cos(σt + φ), to the bit.
+        let q = p.with_phase(0.4);
+        for k in 0..50 {
+            let s = k as f64 * 0.037;
+            let a = q.omega * s + 0.4;
+            assert_eq!(q.position(s), 0.5 * q.stroke * a.sin());
+            assert_eq!(q.velocity(s), 0.5 * q.stroke * q.omega * a.cos());
+        }
         assert!(derivative_error(&p, 0.0, 3.0 * t, 997) < 1e-6);
         assert!(RegularPaddle::from_stroke(-1.0, 1.0).is_err());
         assert!(RegularPaddle::from_height(0.05, 0.0, 0.4, G).is_err());
