@@ -17,9 +17,12 @@ pub mod bodies;
 pub mod flume;
 pub mod footprint;
 pub mod free;
+pub mod joints;
 pub mod monitors;
 pub mod resolve;
-pub use bodies::{BodyShapeKind, BodySpec, LineKind, MooringSpec, MotionKind, MotionSpec};
+pub use bodies::{
+    BodyShapeKind, BodySpec, JointSpec, LineKind, MooringSpec, MotionKind, MotionSpec,
+};
 pub use flume::{
     DampingSpec, GaugeLineSpec, GaugesSpec, TableInterpolationSpec, WaveKind, WavemakerSpec,
 };
@@ -129,6 +132,9 @@ pub struct CaseSpec {
     /// Mooring lines of free bodies.
     #[serde(default, skip_serializing_if = "Vec::is_empty")]
     pub moorings: Vec<MooringSpec>,
+    /// Hinges between bodies.
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
+    pub joints: Vec<JointSpec>,
     /// Monitors of where each phase is (`monitors.csv`).
     #[serde(default, skip_serializing_if = "Vec::is_empty")]
     pub monitors: Vec<MonitorSpec>,

@@ -11,7 +11,10 @@
 //! and for a free body `B_x`, `B_y` (its centre of mass, m), `B_theta` (its angle from the
 //! pose it was built in, degrees, counter-clockwise), `B_u`, `B_v` (m/s) and `B_omega`
 //! (degrees/s); then for every mooring line L: `L_tension_fairlead`, `L_tension_anchor`
-//! (N/m).
+//! (N/m); then for every joint J: `J_angle` (the second body's angle less the first's,
+//! degrees), `J_fx`, `J_fy` (the hinge's force on the second body, N/m), `J_moment` (its
+//! spring and damper's moment on the second body, N·m/m) and `J_gap` (how far apart the
+//! hinge's points on the two bodies have drifted, m).
 //! `monitors.csv` (cases with `[[monitors]]`): `t`, then the columns of
 //! `oilsph_core::monitors`. `gauges.csv` (wave flumes): see [`crate::gauges`].
 
@@ -180,6 +183,11 @@ pub fn diagnostics_columns(sim: &Simulation) -> Vec<String> {
             cols.push(format!("{}_{c}", m.name));
         }
     }
+    for j in &sim.bodies().joints {
+        for c in ["angle", "fx", "fy", "moment", "gap"] {
+            cols.push(format!("{}_{c}", j.name));
+        }
+    }
     cols
 }
 
@@ -297,6 +305,9 @@ impl RunOutput {
             }
             for m in &bodies.moorings {
                 values.extend([m.tension.0, m.tension.1]);
+            }
+            for j in &bodies.joints {
+                values.extend([j.angle.to_degrees(), j.force.x, j.force.y, j.moment, j.gap]);
             }
         }
         self.diagnostics.push(sim.time(), values);

@@ -51,10 +51,12 @@
 //! ([`mooring`]).
 
 pub mod free;
+pub mod joint;
 pub mod mooring;
 pub mod motion;
 
 pub use free::{Dof, Free, MassProperties, Memory, Stage, Trim};
+pub use joint::Joint;
 pub use mooring::{LineModel, Mooring};
 pub use motion::{AccelField, Motion, Path, Pose, Prescribed, Twist};
 
@@ -282,6 +284,8 @@ pub struct Bodies {
     pub thin: Vec<ThinPlate>,
     /// The mooring lines, in the case's order.
     pub moorings: Vec<Mooring>,
+    /// The joints between bodies, in the case's order.
+    pub joints: Vec<Joint>,
 }
 
 impl Bodies {
@@ -421,11 +425,13 @@ impl Bodies {
     }
 
     /// The free bodies' accelerations from their loads (as last gathered), `gravity`
-    /// (m/s²), their moorings at the current state and their external force; each line's
-    /// tensions are kept, and a line whose fairlead tension exceeds its break tension
-    /// breaks. Lines are summed in the case's order. Before its start time `t` (s) a body
-    /// is held (no acceleration); with `trim` (the integrator's evaluations, not those for
-    /// the diagnostics) a held body that trims sums its vertical force ([`Free::trim`]).
+    /// (m/s²), their moorings at the current state, their external force and their joints;
+    /// each line's tensions are kept, and a line whose fairlead tension exceeds its break
+    /// tension breaks. Lines are summed in the case's order. Before its start time `t` (s)
+    /// a body is held (no acceleration); with `trim` (the integrator's evaluations, not
+    /// those for the diagnostics) a held body that trims sums its vertical force
+    /// ([`Free::trim`]), with that of every held, untrimmed free body hinged to it (the
+    /// float carries its skirt).
     pub fn free_accelerations(&mut self, t: Real, gravity: Vector, trim: bool) {
         let mut extra: Vec<(Vector, Real)> = vec![(Vector::ZERO, 0.0); self.list.len()];
         for k in 0..self.moorings.len() {
@@ -442,6 +448,16 @@ impl Bodies {
             e.0 += f.force;
             e.1 += (at - c).perp_dot(f.force);
         }
+        for j in &mut self.joints {
+            let (a, b) = (&self.list[j.bodies.0].state, &self.list[j.bodies.1].state);
+            j.angle = b.angle - a.angle;
+            j.moment = j.spring_moment(j.angle, b.omega - a.omega);
+            extra[j.bodies.1].1 += j.moment;
+            extra[j.bodies.0].1 -= j.moment;
+        }
+        if trim && !self.joints.is_empty() {
+            self.carry_hinged(t, gravity, &mut extra);
+        }
         for (b, (force, moment)) in self.list.iter_mut().zip(extra) {
             if let Motion::Free(f) = &mut b.motion {
                 let applied = b.load.force + force + f.force;
@@ -455,6 +471,104 @@ impl Bodies {
                     f.acceleration(total, b.load.moment + moment)
                 };
             }
+        }
+        if !self.joints.is_empty() {
+            self.hinge(t);
+        }
+    }
+
+    /// For trimming: adds to the force of each held body that trims the vertical force
+    /// (its load, lines, external force and weight) of every held, untrimmed free body
+    /// hinged to it, as a vertical force of the same body, so that the trimmed mass holds
+    /// that body up as well. Only the trim sees it (`extra` is rebuilt each evaluation and
+    /// a held body does not accelerate).
+    fn carry_hinged(&self, t: Real, gravity: Vector, extra: &mut [(Vector, Real)]) {
+        let held = |k: usize| match &self.list[k].motion {
+            Motion::Free(f) => t < f.start,
+            _ => false,
+        };
+        let trims = |k: usize| {
+            self.list[k]
+                .free()
+                .is_some_and(|f| f.trim.is_some_and(|tr| !tr.done))
+        };
+        let weight_less_support = |k: usize| -> Real {
+            let b = &self.list[k];
+            let f = b.free().map_or(0.0, |f| f.force.y + gravity.y * f.mass);
+            b.load.force.y + extra[k].0.y + f
+        };
+        let mut add: Vec<Real> = vec![0.0; self.list.len()];
+        for j in &self.joints {
+            let (a, b) = j.bodies;
+            for (carrier, carried) in [(a, b), (b, a)] {
+                if trims(carrier) && held(carrier) && held(carried) && !trims(carried) {
+                    add[carrier] += weight_less_support(carried);
+                }
+            }
+        }
+        for (e, y) in extra.iter_mut().zip(add) {
+            e.0.y += y;
+        }
+    }
+
+    /// Adds the joints' forces to the free bodies' accelerations ([`joint`]), and keeps
+    /// each joint's force and gap.
+    fn hinge(&mut self, t: Real) {
+        let sides: Vec<(joint::Side, joint::Side)> = self
+            .joints
+            .iter()
+            .map(|j| {
+                (
+                    self.side(j.bodies.0, j.at, t),
+                    self.side(j.bodies.1, j.at, t),
+                )
+            })
+            .collect();
+        let forces = joint::solve(&sides);
+        for ((j, (a, b)), f) in self.joints.iter_mut().zip(&sides).zip(forces) {
+            j.force = f;
+            j.gap = a.point.distance(b.point);
+            for (side, push) in [(a, -f), (b, f)] {
+                if let Motion::Free(free) = &mut self.list[side.body].motion {
+                    let (dv, dw) = side.kick(push);
+                    free.accel.0 += dv;
+                    free.accel.1 += dw;
+                }
+            }
+        }
+    }
+
+    /// Body `k` at the hinge whose rest position is `at`, at time `t` (s), with its
+    /// acceleration as computed so far.
+    fn side(&self, k: usize, at: Vector, t: Real) -> joint::Side {
+        let b = &self.list[k];
+        let point = b.pose(t).apply(at);
+        let s = &b.state;
+        let (accel, w) = match &b.motion {
+            Motion::Fixed => (Vector::ZERO, [0.0; 3]),
+            Motion::Prescribed(m) => (m.acceleration(t).at(point), [0.0; 3]),
+            Motion::Free(f) => {
+                let r = point - s.position;
+                let accel = f.accel.0 + r.perp() * f.accel.1 - r * (s.omega * s.omega);
+                let w = if t < f.start {
+                    [0.0; 3]
+                } else {
+                    let inv = |locked: bool, m: Real| if locked { 0.0 } else { 1.0 / m };
+                    [
+                        inv(f.locked[0], f.mass),
+                        inv(f.locked[1], f.mass),
+                        inv(f.locked[2], f.inertia),
+                    ]
+                };
+                (accel, w)
+            }
+        };
+        joint::Side {
+            body: k,
+            point,
+            accel,
+            centre: s.position,
+            w,
         }
     }
 
@@ -669,6 +783,7 @@ mod tests {
             list: vec![body("boom", moving), body("wall", Motion::Fixed)],
             thin: Vec::new(),
             moorings: Vec::new(),
+            joints: Vec::new(),
         };
         let mut p = particles();
         bodies.apply(0.5, &mut p);
@@ -690,5 +805,88 @@ mod tests {
         // Moment about (1.1, 0): the particle at x = 1.6 pushed up by 2 N.
         assert!((bodies.list[0].load.moment - 0.5 * 2.0).abs() < 1e-12);
         assert_eq!(bodies.list[1].load.force, Vector::new(0.0, 6.0));
+    }
+
+    /// A plate hinged at its top to a fixed body, without fluid: a physical pendulum with a
+    /// rotational spring, ω² = (m g l + k)/(I_c + m l²) for small swings (l from the hinge
+    /// to the centre of mass), in both schemes' stages (Verlet with an Euler step only every
+    /// 1,000 steps, where a damped drift correction would be unstable); the hinge stays
+    /// shut.
+    #[test]
+    fn a_hinged_plate_swings_as_a_physical_pendulum() {
+        let (m, i_c, l, k): (Real, Real, Real, Real) = (4.0, 0.12, 0.3, 5.0);
+        let g = Vector::new(0.0, -9.81);
+        let omega = ((m * 9.81 * l + k) / (i_c + m * l * l)).sqrt();
+        let period = 2.0 * std::f64::consts::PI / omega;
+        let hinge = Vector::new(1.0, 2.0);
+        let c0 = hinge + Vector::new(0.0, -l);
+        let theta0: Real = 0.02;
+        for verlet in [false, true] {
+            let free = Free {
+                mass: m,
+                inertia: i_c,
+                centre: c0,
+                locked: [false; 3],
+                force: Vector::ZERO,
+                start: 0.0,
+                trim: None,
+                saved: BodyState::default(),
+                accel: (Vector::ZERO, 0.0),
+            };
+            let mut skirt = body("skirt", Motion::Free(Box::new(free)));
+            skirt.reference = c0;
+            skirt.state = BodyState {
+                position: hinge + Vector::from_angle(theta0).rotate(c0 - hinge),
+                angle: theta0,
+                ..Default::default()
+            };
+            if let Motion::Free(f) = &mut skirt.motion {
+                f.saved = skirt.state;
+            }
+            let mut bodies = Bodies {
+                list: vec![body("float", Motion::Fixed), skirt],
+                joints: vec![Joint {
+                    name: "hinge".into(),
+                    bodies: (0, 1),
+                    at: hinge,
+                    stiffness: k,
+                    damping: 0.0,
+                    force: Vector::ZERO,
+                    moment: 0.0,
+                    angle: 0.0,
+                    gap: 0.0,
+                }],
+                ..Default::default()
+            };
+            let dt = 1e-3;
+            let (mut t, mut last, mut crossings) = (0.0, theta0, Vec::new());
+            let mut gap: Real = 0.0;
+            for step in 0..4000 {
+                bodies.free_accelerations(t, g, true);
+                if verlet {
+                    bodies.stage(Stage::Verlet(dt, step % 1000 == 0));
+                } else {
+                    bodies.stage(Stage::Predict(0.5 * dt));
+                    bodies.free_accelerations(t + 0.5 * dt, g, true);
+                    bodies.stage(Stage::Correct(dt));
+                }
+                t += dt;
+                let s = &bodies.list[1].state;
+                let at = s.position + Vector::from_angle(s.angle).rotate(hinge - c0);
+                gap = gap.max(at.distance(hinge));
+                if last > 0.0 && s.angle <= 0.0 {
+                    // Linear interpolation of the downward zero crossing.
+                    crossings.push(t - dt * s.angle / (s.angle - last));
+                }
+                last = s.angle;
+            }
+            let measured =
+                (crossings[crossings.len() - 1] - crossings[0]) / (crossings.len() - 1) as Real;
+            assert!(
+                (measured / period - 1.0).abs() < 2e-3,
+                "verlet {verlet}: period {measured} vs {period}"
+            );
+            assert!(gap < 1e-6, "verlet {verlet}: the hinge opened by {gap} m");
+        }
     }
 }

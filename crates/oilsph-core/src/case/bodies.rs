@@ -276,3 +276,24 @@ pub struct MooringSpec {
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub break_tension: Option<Real>,
 }
+
+/// A hinge between two bodies, at least one of them free (see
+/// `oilsph_core::bodies::joint`): they keep the point `at` in common and turn about it,
+/// against a rotational spring and damper if given. Per metre of width, as every load in 2D.
+#[derive(Clone, Debug, Serialize, Deserialize, PartialEq)]
+#[serde(deny_unknown_fields)]
+pub struct JointSpec {
+    /// Name, unique among the joints, lines, walls and bodies: letters, digits, `_` and `-`.
+    pub name: String,
+    /// The two bodies (or a wall and a body) it joins; the second's force, moment and
+    /// angle relative to the first are reported.
+    pub bodies: [String; 2],
+    /// The hinge at rest (m): a point on or in both.
+    pub at: Coords,
+    /// Rotational spring (N·m/rad per metre of width); 0, the default, is a free hinge.
+    #[serde(default)]
+    pub stiffness: Real,
+    /// Rotational damper (N·m·s/rad per metre of width).
+    #[serde(default)]
+    pub damping: Real,
+}

@@ -472,10 +472,15 @@ pub(crate) fn moorings(
             continue;
         };
         let displaced = rho_w * mass_properties(&b.solid).area;
-        let moored = out.iter().any(|m| m.body == case.walls.len() + s);
+        let k = case.walls.len() + s;
+        let moored = out.iter().any(|m| m.body == k)
+            || case
+                .joints
+                .iter()
+                .any(|j| j.bodies.0 == k || j.bodies.1 == k);
         if free.mass > displaced && !moored && !free.locked[Dof::Y as usize] {
             warnings.push(format!(
-                "body {} ({:.4} kg/m) is heavier than the water it can displace ({displaced:.4} kg/m) and has no mooring: it will sink, and bodies do not land on walls, so the run will stop when it leaves the domain",
+                "body {} ({:.4} kg/m) is heavier than the water it can displace ({displaced:.4} kg/m) and has no mooring or joint: it will sink, and bodies do not land on walls, so the run will stop when it leaves the domain",
                 b.name, free.mass
             ));
         }

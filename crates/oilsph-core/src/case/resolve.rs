@@ -228,6 +228,8 @@ pub struct Case {
     pub solids: Vec<SolidBody>,
     /// Mooring lines of the free bodies.
     pub moorings: Vec<crate::bodies::Mooring>,
+    /// Hinges between bodies.
+    pub joints: Vec<crate::bodies::Joint>,
     /// The wavemaker.
     pub wavemaker: Option<Wavemaker>,
     /// Damping zones.
@@ -281,6 +283,7 @@ impl Case {
             walls: Vec::new(),
             solids: Vec::new(),
             moorings: Vec::new(),
+            joints: Vec::new(),
             wavemaker: None,
             damping: Vec::new(),
             gauges: None,
@@ -309,6 +312,7 @@ impl Case {
         for s in &case.solids {
             summary.push(solid_summary(s, support, dx));
         }
+        case.joints = super::joints::joints(&case, &mut summary)?;
         case.moorings = super::free::moorings(&case, &params, &mut warnings, &mut summary)?;
         case.damping = crate::flume::damping_zones(spec, &mut summary)?;
         if let Some(g) = &spec.gauges {
@@ -1064,6 +1068,14 @@ fn solids(case: &Case, params: &SphParams) -> Result<Vec<SolidBody>, CaseError> 
         body_in_domain(k, &body, case)?;
         body_clear_of_walls(k, &body, case)?;
         for (j, other) in out.iter().enumerate() {
+            // Bodies joined by a joint may overlap where they meet (a skirt's top in its float).
+            let joined = spec
+                .joints
+                .iter()
+                .any(|jt| jt.bodies.contains(&body.name) && jt.bodies.contains(&other.name));
+            if joined {
+                continue;
+            }
             if let Some(q) = overlap(&body.solid, &other.solid, case.dx) {
                 return Err(CaseError::new(
                     format!("bodies[{k}]"),
@@ -1081,13 +1093,14 @@ fn solids(case: &Case, params: &SphParams) -> Result<Vec<SolidBody>, CaseError> 
 }
 
 /// The first point (m) of `a`'s surface, sampled every dx/2, that lies inside `b`, or of
-/// `b`'s inside `a`.
+/// `b`'s inside `a`; bodies that touch (a skirt hinged under its float) do not overlap.
 fn overlap(a: &Solid, b: &Solid, dx: Real) -> Option<Vector> {
+    let touch = 1e-9 + 1e-6 * dx;
     let inside = |s: &Solid, t: &Solid| {
         s.outlines().into_iter().find_map(|poly| {
             geometry::discretise_polyline(&poly, true, 0.5 * dx)
                 .into_iter()
-                .find(|q| t.distance(*q) < 0.0)
+                .find(|q| t.distance(*q) < -touch)
         })
     };
     inside(a, b).or_else(|| inside(b, a))

@@ -51,6 +51,7 @@ pub fn build(case: &Case) -> Result<Setup, CaseError> {
         add_solid(case, k, solid, &mut particles, &mut bodies)?;
     }
     bodies.moorings = case.moorings.clone();
+    bodies.joints = case.joints.clone();
     if case.spec.physics.hydrostatic_start {
         if let Some(w) = hydrostatic::initialise(&mut particles, case, n_fluid) {
             warnings.push(w);
