@@ -1,16 +1,20 @@
 //! Atomic file writes: a reader never sees a half-written file.
 //!
-//! The content is first written to a sibling temporary file named `.<name>.tmp` in the same
-//! directory as the target, and that file is then renamed over the target. A rename within one
+//! The content is first written to a sibling temporary file named `.<name>.<tag>.tmp` in the
+//! same directory as the target (`<tag>` names the writer: its process's id, the time that
+//! process first wrote, and the thread's number in it), and that file is then renamed over the target. A rename within one
 //! directory is atomic on POSIX file systems (and replaces the target on Windows), so the target
 //! path holds either the complete old content or the complete new content, never a mixture.
 //!
 //! If writing fails, the temporary file is removed (best effort) and the target is left as it
 //! was. A temporary file left behind by a killed process is simply overwritten by the next
-//! write to the same target.
+//! write to the same target from the same process.
 //!
-//! Two processes writing the *same* target at the same time share one temporary name and may
-//! interfere; oilsph writes each output file from a single thread.
+//! Two processes or threads writing the *same* target at the same time (two
+//! `oilsph study run --only` sharing a study folder, each writing its plan) write their own
+//! temporary files, and the
+//! target holds one of the complete contents: with one shared temporary name, one process's
+//! rename took the other's file away and the other failed with "No such file or directory".
 
 use std::ffi::OsString;
 use std::fs::{self, File};
@@ -53,7 +57,7 @@ where
     write_impl(path, false, write)
 }
 
-/// The temporary sibling `.<name>.tmp` used while writing `path`.
+/// The temporary sibling `.<name>.<tag>.tmp` used by this thread while writing `path`.
 ///
 /// # Errors
 /// [`io::ErrorKind::InvalidInput`] if `path` has no file name.
@@ -69,8 +73,30 @@ pub fn temp_path_for(path: &Path) -> io::Result<PathBuf> {
     })?;
     let mut tmp_name = OsString::from(".");
     tmp_name.push(name);
-    tmp_name.push(".tmp");
+    tmp_name.push(format!(".{}.tmp", writer_tag()));
     Ok(path.with_file_name(tmp_name))
+}
+
+/// This process's tag and the calling thread's number in it.
+fn writer_tag() -> String {
+    use std::sync::atomic::{AtomicU64, Ordering};
+    static NEXT: AtomicU64 = AtomicU64::new(0);
+    thread_local! {
+        static THREAD: u64 = NEXT.fetch_add(1, Ordering::Relaxed);
+    }
+    THREAD.with(|t| format!("{}-{t}", process_tag()))
+}
+
+/// This process's id and the time (ns since the epoch) at which it first wrote, in hex:
+/// unique among the processes that share a folder, also across machines.
+fn process_tag() -> &'static str {
+    static TAG: std::sync::OnceLock<String> = std::sync::OnceLock::new();
+    TAG.get_or_init(|| {
+        let nanos = std::time::SystemTime::now()
+            .duration_since(std::time::UNIX_EPOCH)
+            .map_or(0, |d| d.as_nanos());
+        format!("{:x}-{nanos:x}", std::process::id())
+    })
 }
 
 fn write_impl<F>(path: &Path, durable: bool, write: F) -> io::Result<()>
@@ -152,10 +178,34 @@ mod tests {
 
     #[test]
     fn temp_name_is_hidden_sibling() {
+        let tag = writer_tag();
         let tmp = temp_path_for(Path::new("out/snap_0001.vtu")).unwrap();
-        assert_eq!(tmp, Path::new("out/.snap_0001.vtu.tmp"));
+        assert_eq!(tmp, Path::new(&format!("out/.snap_0001.vtu.{tag}.tmp")));
         let tmp = temp_path_for(Path::new("a.pvd")).unwrap();
-        assert_eq!(tmp, Path::new(".a.pvd.tmp"));
+        assert_eq!(tmp, Path::new(&format!(".a.pvd.{tag}.tmp")));
+        assert!(tag.starts_with(&format!("{:x}-", std::process::id())));
+    }
+
+    /// Writers racing on one target each succeed, and it ends with one whole content.
+    #[test]
+    fn concurrent_writers_of_one_target_do_not_interfere() {
+        let dir = scratch_dir("race");
+        let target = dir.join("plan.json");
+        let contents: Vec<String> = (0..4).map(|k| format!("{k}").repeat(4096)).collect();
+        std::thread::scope(|s| {
+            for c in &contents {
+                let target = &target;
+                s.spawn(move || {
+                    for _ in 0..200 {
+                        write_atomic(target, c.as_bytes()).expect("every write succeeds");
+                    }
+                });
+            }
+        });
+        let end = fs::read_to_string(&target).unwrap();
+        assert!(contents.contains(&end));
+        assert_eq!(dir_entries(&dir), vec!["plan.json".to_string()]);
+        fs::remove_dir_all(&dir).unwrap();
     }
 
     #[test]
