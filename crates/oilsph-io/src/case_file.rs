@@ -129,8 +129,23 @@ pub fn load(path: &Path, overrides: &[String]) -> Result<LoadedCase, CaseFileErr
     parse(&text, path, overrides)
 }
 
-/// Like [`load`], from text; `path` is only used in messages and for the default name.
+/// Like [`load`], from text; `path` is only used in messages, for the default name and to
+/// find the motion tables the case names (relative to its folder).
 pub fn parse(text: &str, path: &Path, overrides: &[String]) -> Result<LoadedCase, CaseFileError> {
+    parse_with_files(text, path, overrides, &|f| std::fs::read_to_string(f))
+}
+
+/// Reads the text of a file that a case names (a motion table).
+pub type ReadFile<'a> = &'a dyn Fn(&Path) -> std::io::Result<String>;
+
+/// Like [`parse`], with the motion tables read by `read` (given their path relative to the
+/// case file's folder): a case embedded in a program can take them from the program too.
+pub fn parse_with_files(
+    text: &str,
+    path: &Path,
+    overrides: &[String],
+    read: ReadFile<'_>,
+) -> Result<LoadedCase, CaseFileError> {
     let mut table: toml::Table =
         text.parse()
             .map_err(|e: toml::de::Error| CaseFileError::Syntax {
@@ -162,8 +177,8 @@ pub fn parse(text: &str, path: &Path, overrides: &[String]) -> Result<LoadedCase
             }
         })?;
     let mut spec = spec;
-    read_wavemaker_table(&mut spec, path)?;
-    read_body_tables(&mut spec, path)?;
+    read_wavemaker_table(&mut spec, path, read)?;
+    read_body_tables(&mut spec, path, read)?;
     let name = spec.name.clone().unwrap_or_else(|| {
         path.file_stem()
             .map(|s| s.to_string_lossy().into_owned())
@@ -179,7 +194,11 @@ pub fn parse(text: &str, path: &Path, overrides: &[String]) -> Result<LoadedCase
 /// For `[wavemaker] wave = "table"`, reads the `table` file (relative to the case file's
 /// folder) into `samples`, so that the core gets the values and the resolved case records
 /// them (a changed table then refuses `--resume`).
-fn read_wavemaker_table(spec: &mut CaseSpec, path: &Path) -> Result<(), CaseFileError> {
+fn read_wavemaker_table(
+    spec: &mut CaseSpec,
+    path: &Path,
+    read: ReadFile<'_>,
+) -> Result<(), CaseFileError> {
     let Some(w) = spec.wavemaker.as_mut() else {
         return Ok(());
     };
@@ -199,7 +218,7 @@ fn read_wavemaker_table(spec: &mut CaseSpec, path: &Path) -> Result<(), CaseFile
         ));
     }
     let file = path.parent().unwrap_or(Path::new("")).join(&name);
-    let text = std::fs::read_to_string(&file).map_err(|e| {
+    let text = read(&file).map_err(|e| {
         field_err(
             format!("cannot read the motion table {}: {e}", file.display()),
             "give the path of a file of (t, x) rows relative to the case file",
@@ -217,7 +236,11 @@ fn read_wavemaker_table(spec: &mut CaseSpec, path: &Path) -> Result<(), CaseFile
 
 /// For every body whose motion names a `table` (a rotation's angles), reads the file
 /// (relative to the case file's folder) into `samples`, as for the wavemaker.
-fn read_body_tables(spec: &mut CaseSpec, path: &Path) -> Result<(), CaseFileError> {
+fn read_body_tables(
+    spec: &mut CaseSpec,
+    path: &Path,
+    read: ReadFile<'_>,
+) -> Result<(), CaseFileError> {
     for (k, b) in spec.bodies.iter_mut().enumerate() {
         let m = &mut b.motion;
         let Some(name) = m.table.clone() else {
@@ -237,7 +260,7 @@ fn read_body_tables(spec: &mut CaseSpec, path: &Path) -> Result<(), CaseFileErro
             ));
         }
         let file = path.parent().unwrap_or(Path::new("")).join(&name);
-        let text = std::fs::read_to_string(&file).map_err(|e| {
+        let text = read(&file).map_err(|e| {
             field_err(
                 format!("cannot read the angle table {}: {e}", file.display()),
                 "give the path of a file of (t, angle in degrees) rows relative to the case file",

@@ -889,4 +889,95 @@ mod tests {
             assert!(gap < 1e-6, "verlet {verlet}: the hinge opened by {gap} m");
         }
     }
+
+    /// A float and a skirt, both free and hinged, tumbling in zero gravity: the hinge
+    /// stays shut, and linear and angular momentum are kept (no external load).
+    #[test]
+    fn a_free_float_and_skirt_tumble_with_the_hinge_shut() {
+        let free = |m: Real, i: Real, c: Vector| Free {
+            mass: m,
+            inertia: i,
+            centre: c,
+            locked: [false; 3],
+            force: Vector::ZERO,
+            start: 0.0,
+            trim: None,
+            saved: BodyState::default(),
+            accel: (Vector::ZERO, 0.0),
+        };
+        let (cf, cs, hinge) = (
+            Vector::new(0.0, 0.0),
+            Vector::new(0.0, -0.643),
+            Vector::new(0.0, -0.3),
+        );
+        for verlet in [false, true] {
+            let mut float = body("float", Motion::Free(Box::new(free(170.0, 6.4, cf))));
+            let mut skirt = body("skirt", Motion::Free(Box::new(free(35.0, 1.29, cs))));
+            float.reference = cf;
+            skirt.reference = cs;
+            // Spinning together at 2 rad/s about the float's centre, the skirt swinging too.
+            float.state = BodyState {
+                position: cf,
+                omega: 2.0,
+                ..Default::default()
+            };
+            skirt.state = BodyState {
+                position: cs,
+                omega: 5.0,
+                velocity: (cs - cf).perp() * 2.0 + (cs - hinge).perp() * 3.0,
+                ..Default::default()
+            };
+            for b in [&mut float, &mut skirt] {
+                let st = b.state;
+                if let Motion::Free(f) = &mut b.motion {
+                    f.saved = st;
+                }
+            }
+            let mut bodies = Bodies {
+                list: vec![float, skirt],
+                joints: vec![Joint {
+                    name: "hinge".into(),
+                    bodies: (0, 1),
+                    at: hinge,
+                    stiffness: 0.0,
+                    damping: 0.0,
+                    force: Vector::ZERO,
+                    moment: 0.0,
+                    angle: 0.0,
+                    gap: 0.0,
+                }],
+                ..Default::default()
+            };
+            let momentum = |b: &Bodies| {
+                b.list.iter().fold((Vector::ZERO, 0.0), |(p, l), x| {
+                    let f = x.free().unwrap();
+                    let s = &x.state;
+                    (
+                        p + s.velocity * f.mass,
+                        l + f.inertia * s.omega + s.position.perp_dot(s.velocity * f.mass),
+                    )
+                })
+            };
+            let (p0, l0) = momentum(&bodies);
+            let dt = 5e-4;
+            let mut gap: Real = 0.0;
+            for step in 0..8000 {
+                let t = step as Real * dt;
+                bodies.free_accelerations(t, Vector::ZERO, true);
+                if verlet {
+                    bodies.stage(Stage::Verlet(dt, step % 40 == 0));
+                } else {
+                    bodies.stage(Stage::Predict(0.5 * dt));
+                    bodies.free_accelerations(t + 0.5 * dt, Vector::ZERO, true);
+                    bodies.stage(Stage::Correct(dt));
+                }
+                let pose = |k: usize| bodies.list[k].pose(0.0).apply(hinge);
+                gap = gap.max(pose(0).distance(pose(1)));
+            }
+            let (p1, l1) = momentum(&bodies);
+            assert!(gap < 1e-4, "verlet {verlet}: the hinge opened by {gap} m");
+            assert!((p1 - p0).length() < 1e-6 * (1.0 + p0.length()), "verlet {verlet}: {p0} -> {p1}");
+            assert!((l1 - l0).abs() < 1e-3 * l0.abs(), "verlet {verlet}: {l0} -> {l1}");
+        }
+    }
 }

@@ -14,6 +14,7 @@
 //! error and extremes of curves. See `docs/validation.md`.
 
 pub mod dam_break;
+pub mod floating_box_flap;
 pub mod floating_box_piston;
 pub mod heave_decay;
 pub mod hydrostatic;
@@ -258,6 +259,7 @@ pub fn registry() -> Vec<Entry> {
         heave_decay::ENTRY,
         moored_float::ENTRY,
         floating_box_piston::ENTRY,
+        floating_box_flap::ENTRY,
     ]
 }
 
@@ -286,6 +288,14 @@ const REFERENCE: &[(&str, &str)] = &[
     (
         "ren2015_floating_box_piston_waves.csv",
         include_str!("../../../../data/reference/ren2015_floating_box_piston_waves.csv"),
+    ),
+    (
+        "hadzic2005_floating_box_flap_waves.csv",
+        include_str!("../../../../data/reference/hadzic2005_floating_box_flap_waves.csv"),
+    ),
+    (
+        "hadzic2005_flap_signal.csv",
+        include_str!("../../../../data/reference/hadzic2005_flap_signal.csv"),
     ),
 ];
 
@@ -339,9 +349,23 @@ pub fn load_shipped(ctx: &Context, stem: &str, overrides: &[String]) -> anyhow::
     }
     all.extend(overrides.iter().cloned());
     let path = PathBuf::from(format!("cases/{stem}.toml"));
-    let mut case = case_file::parse(text, &path, &all).map_err(|e| InputError(e.to_string()))?;
+    let mut case = case_file::parse_with_files(text, &path, &all, &embedded_or_disk)
+        .map_err(|e| InputError(e.to_string()))?;
     case.name = stem.to_string();
     Ok(case)
+}
+
+/// A file that a shipped case names: the embedded copy of a `data/reference/` file (the
+/// flap signal of `floating_box_flap`), so that `oilsph validate` works from any folder;
+/// else the file on disk.
+fn embedded_or_disk(file: &Path) -> std::io::Result<String> {
+    let in_reference = file.parent().and_then(|p| p.file_name()) == Some("reference".as_ref());
+    if let (true, Some(name)) = (in_reference, file.file_name().and_then(|n| n.to_str())) {
+        if let Ok(text) = reference(name) {
+            return Ok(text.to_string());
+        }
+    }
+    std::fs::read_to_string(file)
 }
 
 /// The particle spacing written in the shipped case `stem` (its `resolution.dx`, m).
@@ -701,6 +725,26 @@ pub(crate) fn write_plot(dir: &Path, stem: &str, spec: &PlotSpec) -> anyhow::Res
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    /// A shipped case's motion table comes from the binary, wherever it is run: the flap
+    /// signal that `floating_box_flap` names is read whole without the file on disk.
+    #[test]
+    fn shipped_cases_take_their_tables_from_the_binary() {
+        let text = embedded_or_disk(Path::new("/nowhere/data/reference/hadzic2005_flap_signal.csv"))
+            .unwrap();
+        assert_eq!(text, reference("hadzic2005_flap_signal.csv").unwrap());
+        assert!(embedded_or_disk(Path::new("/nowhere/data/other/x.csv")).is_err());
+        let ctx = Context {
+            out_dir: PathBuf::from("/nowhere"),
+            dx: None,
+            quick: false,
+            progress: false,
+        };
+        let case = load_shipped(&ctx, "floating_box_flap", &[]).unwrap();
+        let samples = case.spec.bodies[0].motion.samples.as_ref().unwrap();
+        assert_eq!(samples.len(), 10_901);
+        assert_eq!(samples[0], [0.0, 0.016619472]);
+    }
 
     #[test]
     fn metric_constructors() {
