@@ -6,7 +6,7 @@
 mod common;
 use common::{oilsph, scratch};
 
-const NAMES: [&str; 14] = [
+const NAMES: [&str; 15] = [
     "dam_break",
     "hydrostatic",
     "hysing_tc1",
@@ -21,6 +21,7 @@ const NAMES: [&str; 14] = [
     "heave_decay",
     "moored_float",
     "floating_box_piston",
+    "floating_box_flap",
 ];
 
 #[test]

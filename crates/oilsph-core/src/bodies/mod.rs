@@ -976,8 +976,88 @@ mod tests {
             }
             let (p1, l1) = momentum(&bodies);
             assert!(gap < 1e-4, "verlet {verlet}: the hinge opened by {gap} m");
-            assert!((p1 - p0).length() < 1e-6 * (1.0 + p0.length()), "verlet {verlet}: {p0} -> {p1}");
-            assert!((l1 - l0).abs() < 1e-3 * l0.abs(), "verlet {verlet}: {l0} -> {l1}");
+            assert!(
+                (p1 - p0).length() < 1e-6 * (1.0 + p0.length()),
+                "verlet {verlet}: {p0} -> {p1}"
+            );
+            assert!(
+                (l1 - l0).abs() < 1e-3 * l0.abs(),
+                "verlet {verlet}: {l0} -> {l1}"
+            );
         }
+    }
+
+    /// A trimmed float carries the untrimmed skirt hinged under it: held, with the water's
+    /// loads as given, the float's trimmed mass takes the skirt's weight less its buoyancy,
+    /// so that released, float and skirt do not accelerate; without the skirt's share the
+    /// pair sinks.
+    #[test]
+    fn a_trimmed_float_carries_its_hinged_skirt() {
+        let g = Vector::new(0.0, -9.81);
+        let free = |m: Real, c: Vector, trim: bool| Free {
+            mass: m,
+            inertia: 1.0,
+            centre: c,
+            locked: [false; 3],
+            force: Vector::ZERO,
+            start: 1.0,
+            trim: trim.then(Trim::default),
+            saved: BodyState::default(),
+            accel: (Vector::ZERO, 0.0),
+        };
+        let (cf, cs, hinge) = (
+            Vector::new(0.0, 0.0),
+            Vector::new(0.0, -0.6),
+            Vector::new(0.0, -0.3),
+        );
+        let mut float = body("float", Motion::Free(Box::new(free(100.0, cf, true))));
+        let mut skirt = body("skirt", Motion::Free(Box::new(free(35.0, cs, false))));
+        float.reference = cf;
+        float.state.position = cf;
+        skirt.reference = cs;
+        skirt.state.position = cs;
+        // The water holds the float up by 2,000 N/m and the skirt by 300 N/m (less than
+        // its weight, 343 N/m), both through their centres.
+        float.load.force = Vector::new(0.0, 2000.0);
+        skirt.load.force = Vector::new(0.0, 300.0);
+        let mut bodies = Bodies {
+            list: vec![float, skirt],
+            joints: vec![Joint {
+                name: "hinge".into(),
+                bodies: (0, 1),
+                at: hinge,
+                stiffness: 0.0,
+                damping: 0.0,
+                force: Vector::ZERO,
+                moment: 0.0,
+                angle: 0.0,
+                gap: 0.0,
+            }],
+            ..Default::default()
+        };
+        for k in 0..10 {
+            bodies.free_accelerations(0.5 + 0.05 * k as Real, g, true);
+        }
+        bodies.free_accelerations(1.0, g, true);
+        let mass = bodies.list[0].free().unwrap().mass;
+        let expected = (2000.0 + 300.0 - 35.0 * 9.81) / 9.81;
+        assert!(
+            (mass - expected).abs() < 1e-9,
+            "trimmed {mass}, expected {expected}"
+        );
+        for b in &bodies.list {
+            let (a, alpha) = b.free().unwrap().accel;
+            assert!(
+                a.length() < 1e-9 && alpha.abs() < 1e-9,
+                "{}: {a} {alpha}",
+                b.name
+            );
+        }
+        // The hinge holds the skirt's shortfall: 43.35 N/m up on the skirt.
+        let f = bodies.joints[0].force;
+        assert!(
+            (f.y - (35.0 * 9.81 - 300.0)).abs() < 1e-9 && f.x.abs() < 1e-9,
+            "{f}"
+        );
     }
 }

@@ -176,8 +176,8 @@ fn run(ctx: &Context) -> anyhow::Result<Outcome> {
         };
         let data = measured(text, limit.name)?;
         let t_end = ours.last().map_or(0.0, |p: &(f64, f64)| p.0);
-        let all = stats::agreement(&ours, &data, f64::NEG_INFINITY, f64::INFINITY)
-            .ok_or_else(|| {
+        let all =
+            stats::agreement(&ours, &data, f64::NEG_INFINITY, f64::INFINITY).ok_or_else(|| {
                 anyhow!(
                     "the run (to t = {t_end} s) ends before the measurements of {} begin",
                     limit.name

@@ -730,8 +730,10 @@ mod tests {
     /// signal that `floating_box_flap` names is read whole without the file on disk.
     #[test]
     fn shipped_cases_take_their_tables_from_the_binary() {
-        let text = embedded_or_disk(Path::new("/nowhere/data/reference/hadzic2005_flap_signal.csv"))
-            .unwrap();
+        let text = embedded_or_disk(Path::new(
+            "/nowhere/data/reference/hadzic2005_flap_signal.csv",
+        ))
+        .unwrap();
         assert_eq!(text, reference("hadzic2005_flap_signal.csv").unwrap());
         assert!(embedded_or_disk(Path::new("/nowhere/data/other/x.csv")).is_err());
         let ctx = Context {
