@@ -1,7 +1,8 @@
 //! `oilsph validate` end to end: the list, bad names, and the quick dam break writing a
 //! passing report, metrics.json and a PNG plot (run from a folder without the repository, as
 //! the cases and reference data are built into the binary); the quick floating box in
-//! piston waves following the measurements of Ren et al. (2015).
+//! piston waves following the measurements of Ren et al. (2015); the quick flap making the
+//! waves that Hadžić et al. (2005) measured.
 
 mod common;
 use common::{oilsph, scratch};
@@ -174,4 +175,37 @@ fn quick_floating_box_follows_the_measured_motion() {
     for plot in ["surge.png", "heave.png", "roll.png"] {
         assert!(out_dir.join(plot).is_file(), "{plot}");
     }
+}
+
+/// The flap turned by the laboratory's signal makes the measured waves at the first probe
+/// (dx = 0.01 m, the first 4.5 s): the quick limits of `floating_box_flap`, run from an
+/// empty folder (the flap's signal, like the case, comes from the binary).
+#[test]
+fn quick_flap_makes_the_measured_waves() {
+    let dir = scratch("validate_floating_box_flap");
+    let out_dir = dir.join("report");
+    let cwd = dir.join("elsewhere");
+    std::fs::create_dir_all(&cwd).unwrap();
+    let out = oilsph()
+        .current_dir(&cwd)
+        .args(["validate", "floating_box_flap", "--quick", "--quiet", "--out"])
+        .arg(&out_dir)
+        .output()
+        .unwrap();
+    let stdout = String::from_utf8_lossy(&out.stdout);
+    let json: serde_json::Value = serde_json::from_str(
+        &std::fs::read_to_string(out_dir.join("metrics.json"))
+            .unwrap_or_else(|e| panic!("{e}\n{stdout}\n{}", String::from_utf8_lossy(&out.stderr))),
+    )
+    .unwrap();
+    let metrics = json["metrics"].as_array().unwrap();
+    for name in ["wave_probe_1_m_rmse", "wave_probe_1_m_correlation"] {
+        let m = metrics
+            .iter()
+            .find(|m| m["name"] == name)
+            .unwrap_or_else(|| panic!("no metric {name}: {json}"));
+        assert_eq!(m["pass"], true, "{m}");
+    }
+    assert_eq!(out.status.code(), Some(0), "{stdout}");
+    assert!(out_dir.join("wave_probe_1_m.png").is_file());
 }
