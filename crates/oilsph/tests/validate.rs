@@ -188,7 +188,13 @@ fn quick_flap_makes_the_measured_waves() {
     std::fs::create_dir_all(&cwd).unwrap();
     let out = oilsph()
         .current_dir(&cwd)
-        .args(["validate", "floating_box_flap", "--quick", "--quiet", "--out"])
+        .args([
+            "validate",
+            "floating_box_flap",
+            "--quick",
+            "--quiet",
+            "--out",
+        ])
         .arg(&out_dir)
         .output()
         .unwrap();

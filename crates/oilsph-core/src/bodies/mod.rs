@@ -769,6 +769,36 @@ mod tests {
         p
     }
 
+    /// A free body's constants: mass m, moment of inertia i, centre c, held until `start`.
+    fn free(m: Real, i: Real, c: Vector, start: Real) -> Free {
+        Free {
+            mass: m,
+            inertia: i,
+            centre: c,
+            locked: [false; 3],
+            force: Vector::ZERO,
+            start,
+            trim: None,
+            saved: BodyState::default(),
+            accel: (Vector::ZERO, 0.0),
+        }
+    }
+
+    /// A hinge between bodies 0 and 1 at `at`, with a rotational spring k.
+    fn pin(at: Vector, k: Real) -> Joint {
+        Joint {
+            name: "hinge".into(),
+            bodies: (0, 1),
+            at,
+            stiffness: k,
+            damping: 0.0,
+            force: Vector::ZERO,
+            moment: 0.0,
+            angle: 0.0,
+            gap: 0.0,
+        }
+    }
+
     #[test]
     fn only_moving_bodies_move_and_loads_sum_per_body() {
         let paddle = Paddle::from(RegularPaddle::from_stroke(0.2, 2.0).unwrap());
@@ -822,18 +852,7 @@ mod tests {
         let c0 = hinge + Vector::new(0.0, -l);
         let theta0: Real = 0.02;
         for verlet in [false, true] {
-            let free = Free {
-                mass: m,
-                inertia: i_c,
-                centre: c0,
-                locked: [false; 3],
-                force: Vector::ZERO,
-                start: 0.0,
-                trim: None,
-                saved: BodyState::default(),
-                accel: (Vector::ZERO, 0.0),
-            };
-            let mut skirt = body("skirt", Motion::Free(Box::new(free)));
+            let mut skirt = body("skirt", Motion::Free(Box::new(free(m, i_c, c0, 0.0))));
             skirt.reference = c0;
             skirt.state = BodyState {
                 position: hinge + Vector::from_angle(theta0).rotate(c0 - hinge),
@@ -845,17 +864,7 @@ mod tests {
             }
             let mut bodies = Bodies {
                 list: vec![body("float", Motion::Fixed), skirt],
-                joints: vec![Joint {
-                    name: "hinge".into(),
-                    bodies: (0, 1),
-                    at: hinge,
-                    stiffness: k,
-                    damping: 0.0,
-                    force: Vector::ZERO,
-                    moment: 0.0,
-                    angle: 0.0,
-                    gap: 0.0,
-                }],
+                joints: vec![pin(hinge, k)],
                 ..Default::default()
             };
             let dt = 1e-3;
@@ -894,25 +903,14 @@ mod tests {
     /// stays shut, and linear and angular momentum are kept (no external load).
     #[test]
     fn a_free_float_and_skirt_tumble_with_the_hinge_shut() {
-        let free = |m: Real, i: Real, c: Vector| Free {
-            mass: m,
-            inertia: i,
-            centre: c,
-            locked: [false; 3],
-            force: Vector::ZERO,
-            start: 0.0,
-            trim: None,
-            saved: BodyState::default(),
-            accel: (Vector::ZERO, 0.0),
-        };
         let (cf, cs, hinge) = (
             Vector::new(0.0, 0.0),
             Vector::new(0.0, -0.643),
             Vector::new(0.0, -0.3),
         );
         for verlet in [false, true] {
-            let mut float = body("float", Motion::Free(Box::new(free(170.0, 6.4, cf))));
-            let mut skirt = body("skirt", Motion::Free(Box::new(free(35.0, 1.29, cs))));
+            let mut float = body("float", Motion::Free(Box::new(free(170.0, 6.4, cf, 0.0))));
+            let mut skirt = body("skirt", Motion::Free(Box::new(free(35.0, 1.29, cs, 0.0))));
             float.reference = cf;
             skirt.reference = cs;
             // Spinning together at 2 rad/s about the float's centre, the skirt swinging too.
@@ -935,17 +933,7 @@ mod tests {
             }
             let mut bodies = Bodies {
                 list: vec![float, skirt],
-                joints: vec![Joint {
-                    name: "hinge".into(),
-                    bodies: (0, 1),
-                    at: hinge,
-                    stiffness: 0.0,
-                    damping: 0.0,
-                    force: Vector::ZERO,
-                    moment: 0.0,
-                    angle: 0.0,
-                    gap: 0.0,
-                }],
+                joints: vec![pin(hinge, 0.0)],
                 ..Default::default()
             };
             let momentum = |b: &Bodies| {
@@ -994,24 +982,17 @@ mod tests {
     #[test]
     fn a_trimmed_float_carries_its_hinged_skirt() {
         let g = Vector::new(0.0, -9.81);
-        let free = |m: Real, c: Vector, trim: bool| Free {
-            mass: m,
-            inertia: 1.0,
-            centre: c,
-            locked: [false; 3],
-            force: Vector::ZERO,
-            start: 1.0,
+        let trimmed = |m: Real, c: Vector, trim: bool| Free {
             trim: trim.then(Trim::default),
-            saved: BodyState::default(),
-            accel: (Vector::ZERO, 0.0),
+            ..free(m, 1.0, c, 1.0)
         };
         let (cf, cs, hinge) = (
             Vector::new(0.0, 0.0),
             Vector::new(0.0, -0.6),
             Vector::new(0.0, -0.3),
         );
-        let mut float = body("float", Motion::Free(Box::new(free(100.0, cf, true))));
-        let mut skirt = body("skirt", Motion::Free(Box::new(free(35.0, cs, false))));
+        let mut float = body("float", Motion::Free(Box::new(trimmed(100.0, cf, true))));
+        let mut skirt = body("skirt", Motion::Free(Box::new(trimmed(35.0, cs, false))));
         float.reference = cf;
         float.state.position = cf;
         skirt.reference = cs;
@@ -1022,17 +1003,7 @@ mod tests {
         skirt.load.force = Vector::new(0.0, 300.0);
         let mut bodies = Bodies {
             list: vec![float, skirt],
-            joints: vec![Joint {
-                name: "hinge".into(),
-                bodies: (0, 1),
-                at: hinge,
-                stiffness: 0.0,
-                damping: 0.0,
-                force: Vector::ZERO,
-                moment: 0.0,
-                angle: 0.0,
-                gap: 0.0,
-            }],
+            joints: vec![pin(hinge, 0.0)],
             ..Default::default()
         };
         for k in 0..10 {
