@@ -90,6 +90,11 @@ pub struct Agreement {
     pub rmse: f64,
     /// Pearson's correlation coefficient of y and y_ref (NaN when either is constant).
     pub correlation: f64,
+    /// Bias, mean (y − y_ref).
+    pub bias: f64,
+    /// Centred RMS difference, √(mean ((y − ȳ) − (y_ref − ȳ_ref))²) = √(rmse² − bias²): the
+    /// error left when each series is taken about its own mean (Taylor 2001).
+    pub centred_rmse: f64,
     /// Number of points compared.
     pub count: usize,
 }
@@ -117,9 +122,12 @@ pub fn agreement(curve: &Curve, points: &[(f64, f64)], t0: f64, t1: f64) -> Opti
         srr += (r - mr).powi(2);
         syr += (y - my) * (r - mr);
     }
+    let centred = ((syy + srr - 2.0 * syr) / n).max(0.0).sqrt();
     Some(Agreement {
         rmse,
         correlation: syr / (syy * srr).sqrt(),
+        bias: my - mr,
+        centred_rmse: centred,
         count: pairs.len(),
     })
 }
@@ -169,6 +177,13 @@ mod tests {
         // Errors −2, −3, −4: rms √(29/3); perfectly correlated.
         assert!((a.rmse - (29.0f64 / 3.0).sqrt()).abs() < 1e-12, "{a:?}");
         assert!((a.correlation - 1.0).abs() < 1e-12);
+        // Bias −3; about their means the errors are +1, 0, −1.
+        assert!((a.bias + 3.0).abs() < 1e-12);
+        assert!(
+            (a.centred_rmse - (2.0f64 / 3.0).sqrt()).abs() < 1e-12,
+            "{a:?}"
+        );
+        assert!((a.centred_rmse.powi(2) + a.bias.powi(2) - a.rmse.powi(2)).abs() < 1e-12);
         let down: Vec<_> = pts.iter().map(|&(t, r)| (t, -r)).collect();
         assert!((agreement(&line, &down, 0.0, 10.0).unwrap().correlation + 1.0).abs() < 1e-12);
         assert_eq!(agreement(&line, &pts, 1.5, 2.5).unwrap().count, 1);
