@@ -12,9 +12,9 @@
 //! flap signal, as DualSPHysics compares. Our curves (gauges every 0.01 s, the body every
 //! diagnostics interval) are interpolated linearly at the measured times.
 //!
-//! Judged over each whole record: the RMSEs **below DualSPHysics'** at dx = 0.002 m, as the
-//! issue that asked for this validation quotes them: 2.4 mm and 5.5 mm at the two probes,
-//! 6.8 mm heave, 4.4° roll, 7.5 mm sway.
+//! Judged over each whole record: the RMSEs **below DualSPHysics'** at dx = 0.002 m, as
+//! reported for its run of this case: 2.4 mm and 5.5 mm at the two probes, 6.8 mm heave,
+//! 4.4° roll, 7.5 mm sway.
 //!
 //! `--quick` (dx = 0.02 m, to t = 5.5 s: the first waves at the first probe) judges that
 //! the flap makes the measured waves there: probe 1's correlation with them at least 0.8
