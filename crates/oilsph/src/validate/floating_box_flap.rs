@@ -36,7 +36,7 @@ use super::{
 };
 use crate::validate::report::fmt_num;
 use anyhow::{anyhow, Context as _};
-use oilsph_io::table::parse_records;
+use oilsph_io::table::{parse_records, Records};
 
 /// The registry entry.
 pub const ENTRY: Entry = Entry {
@@ -122,8 +122,7 @@ pub const LIMITS: [Limit; 5] = [
 ];
 
 /// The measured series `name` of the long-format data (series, t_s, value), in file order.
-pub fn measured(text: &str, name: &str) -> anyhow::Result<Vec<(f64, f64)>> {
-    let rec = parse_records(text, DATA)?;
+pub fn measured(rec: &Records, name: &str) -> anyhow::Result<Vec<(f64, f64)>> {
     let (s, t, v) = (rec.index("series")?, rec.index("t_s")?, rec.index("value")?);
     let num = |cell: &str| -> anyhow::Result<f64> {
         cell.parse::<f64>()
@@ -156,6 +155,7 @@ fn run(ctx: &Context) -> anyhow::Result<Outcome> {
         ..ctx.clone()
     };
     let text = reference(DATA)?;
+    let records = parse_records(text, DATA)?;
     let run = run_shipped(&ctx, CASE, &overrides, "run")?;
     let path = run.out_dir.join(oilsph_io::gauges::GAUGES_FILE);
     let gauges = oilsph_io::gauges::read(&path).with_context(|| path.display().to_string())?;
@@ -181,7 +181,7 @@ fn run(ctx: &Context) -> anyhow::Result<Outcome> {
                     .with_context(|| super::diagnostics_of(&run))?,
             )?,
         };
-        let data = measured(text, limit.name)?;
+        let data = measured(&records, limit.name)?;
         let t_end = ours.last().map_or(0.0, |p: &(f64, f64)| p.0);
         let all =
             stats::agreement(&ours, &data, f64::NEG_INFINITY, f64::INFINITY).ok_or_else(|| {
@@ -282,17 +282,17 @@ mod tests {
 
     #[test]
     fn the_measurements_are_embedded_and_read() {
-        let text = reference(DATA).unwrap();
+        let text = parse_records(reference(DATA).unwrap(), DATA).unwrap();
         let counts: Vec<usize> = LIMITS
             .iter()
-            .map(|l| measured(text, l.name).unwrap().len())
+            .map(|l| measured(&text, l.name).unwrap().len())
             .collect();
         // The header's counts: 287, 205, 104, 186 and 104 rows.
         assert_eq!(counts, [287, 205, 104, 186, 104]);
-        let probe = measured(text, "wave_probe_1_m").unwrap();
+        let probe = measured(&text, "wave_probe_1_m").unwrap();
         assert!((probe[0].0 - 2.998635226).abs() < 1e-12);
         assert!((probe[0].1 - 0.000606321).abs() < 1e-12);
-        assert!(measured(text, "surge_m").unwrap().is_empty());
+        assert!(measured(&text, "surge_m").unwrap().is_empty());
     }
 
     #[test]
