@@ -316,6 +316,9 @@ pub struct WallSpec {
     /// (`free_slip`: left out of the viscous terms).
     #[serde(default)]
     pub slip: WallSlip,
+    /// How this wall's particles get their pressure (default: `physics.boundary`).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub boundary: Option<BoundaryModel>,
 }
 
 /// Tangential condition of a wall.

@@ -15,7 +15,7 @@ use crate::particles::{Kind, ParticleScratch, Particles, NO_THIN};
 use crate::physics::rates::{self, PrePass, RateInfo, Rates};
 use crate::physics::{
     density_diffusion, dynamic_boundary, shepard, surface_tension, wall_extrapolation,
-    BoundaryModel, DiffusionModel, SphParams,
+    DiffusionModel, SphParams,
 };
 use crate::setup;
 use rayon::prelude::*;
@@ -206,7 +206,7 @@ impl RateSystem for SphSystem {
         self.sort(p);
         rates::update_pressure(p, &self.params);
         self.mark_near_thin(p);
-        if self.params.boundary == BoundaryModel::Adami {
+        if self.params.any_adami() {
             self.extrapolate_wall_pressure(t, p);
         } else {
             self.back.clear();

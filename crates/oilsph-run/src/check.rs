@@ -4,6 +4,7 @@
 
 use oilsph_core::case::footprint::human_bytes;
 use oilsph_core::particles::Kind;
+use oilsph_core::physics::BoundaryModel;
 use oilsph_io::case_file::LoadedCase;
 use serde::Serialize;
 use std::time::Instant;
@@ -19,6 +20,8 @@ pub struct BodyReport {
     pub motion: String,
     /// Walls that let the fluid slip.
     pub free_slip: bool,
+    /// How its particles get their pressure (`dynamic` or `adami`).
+    pub boundary: BoundaryModel,
 }
 
 /// A phase of the case.
@@ -141,11 +144,13 @@ pub fn check(case: &LoadedCase, probe: usize) -> Result<CheckReport, CheckError>
         .bodies()
         .list
         .iter()
-        .map(|b| BodyReport {
+        .enumerate()
+        .map(|(k, b)| BodyReport {
             name: b.name.clone(),
             particles: b.particles,
             motion: b.motion.name().to_string(),
             free_slip: b.free_slip,
+            boundary: sim.params().boundary_at(k as u16),
         })
         .collect();
     let dt = sim.estimate_dt();
@@ -220,11 +225,15 @@ impl CheckReport {
         l.push(format!("{}{free}", self.memory_summary));
         for b in &self.bodies {
             l.push(format!(
-                "body {}: {} particles, {}{}",
+                "body {}: {} particles, {}{}, {} boundary",
                 b.name,
                 b.particles,
                 b.motion,
-                if b.free_slip { ", free-slip" } else { "" }
+                if b.free_slip { ", free-slip" } else { "" },
+                match b.boundary {
+                    BoundaryModel::Dynamic => "dynamic",
+                    BoundaryModel::Adami => "adami",
+                }
             ));
         }
         for ph in &self.phases {

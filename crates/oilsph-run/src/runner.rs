@@ -637,7 +637,8 @@ fn write_run_json(
         .bodies()
         .list
         .iter()
-        .map(|b| {
+        .enumerate()
+        .map(|(k, b)| {
             json!({
                 "name": b.name,
                 "kind": b.kind,
@@ -645,6 +646,7 @@ fn write_run_json(
                 "particles": b.particles,
                 "reference": [b.reference.x, b.reference.y],
                 "free_slip": b.free_slip,
+                "boundary": sim.params().boundary_at(k as u16),
                 "corrections": b.corrections,
                 "outlines": b.outlines.iter().map(|o| o.iter().map(|p| [p.x, p.y]).collect::<Vec<_>>()).collect::<Vec<_>>(),
             })

@@ -5,6 +5,7 @@
 mod common;
 use oilsph_core::diagnostics;
 use oilsph_core::particles::Kind;
+use std::path::Path;
 
 #[test]
 fn hydrostatic_tank_settles_to_rho_g_h() {
@@ -190,6 +191,100 @@ fn still_adami_tank(text: &str) {
         n > 10 && (got - want).abs() < 0.03 * want,
         "bed P {got} Pa, want {want} Pa"
     );
+}
+
+/// Still water 0.2 m deep on a flat bed that rises into a 1:10 beach (not aligned with the
+/// lattice), with a fixed box standing in the water; Adami walls by default, the bed and
+/// beach with dynamic boundary particles (`boundary = "dynamic"` on the wall).
+const BEACH_TANK: &str = r#"
+name = "beach_tank"
+[domain]
+min = [-0.2, -0.2]
+max = [4.2, 0.8]
+[resolution]
+dx = 0.02
+h_factor = 2.0
+[[phases]]
+name = "water"
+rho0 = 1000.0
+c0 = 20.0
+[[fluid]]
+shape = "polygon"
+phase = "water"
+points = [[0.0, 0.0], [1.0, 0.0], [3.0, 0.2], [0.0, 0.2]]
+[[walls]]
+name = "beach"
+points = [[0.0, 0.4], [0.0, 0.0], [1.0, 0.0], [4.0, 0.3]]
+layers = 4
+slip = "free_slip"
+boundary = "dynamic"
+[[bodies]]
+name = "post"
+shape = "rectangle"
+min = [0.4, 0.1]
+max = [0.5, 0.3]
+slip = "free_slip"
+[physics]
+artificial_viscosity = 0.01
+density_diffusion = "antuono"
+shepard_every = 0
+boundary = "adami"
+[time]
+end = 3.0
+integrator = "verlet"
+"#;
+
+/// On the sloped beach, Adami walls let the still water creep towards the wall (the first
+/// particles, which the lattice leaves 0.5–1.5 dx from the slope, come to 0.25 dx of it)
+/// and the level over the flat bed falls by 0.2 dx within 2 s (measured: 4.7 mm at
+/// dx = 0.02 m); dynamic boundary particles keep the fluid 0.5 dx from the slope. With the
+/// beach dynamic and the post Adami the level, averaged over 1–3 s, stays within 0.075 dx
+/// (measured 0.4 mm), and the post's particles carry the hydrostatic pressure of their depth
+/// (extrapolated, not evolved).
+#[test]
+fn a_dynamic_beach_keeps_the_still_water_level_beside_an_adami_body() {
+    let dx = 0.02;
+    let mut sim = oilsph_io::case_file::parse(BEACH_TANK, Path::new("beach_tank.toml"), &[])
+        .expect("the tank parses")
+        .simulation()
+        .expect("the tank validates");
+    let level = |sim: &oilsph_core::Simulation| {
+        let p = &sim.particles;
+        let ys: Vec<f64> = (0..p.len())
+            .filter(|&i| p.kind[i] == Kind::Fluid && p.pos[i].x < 0.35)
+            .map(|i| p.pos[i].y)
+            .collect();
+        2.0 * ys.iter().sum::<f64>() / ys.len() as f64
+    };
+    let start = level(&sim);
+    let (mut sum, mut n) = (0.0, 0);
+    while sim.time() < 3.0 {
+        sim.step().expect("the tank stays stable");
+        if sim.time() > 1.0 && sim.steps().is_multiple_of(50) {
+            sum += level(&sim);
+            n += 1;
+        }
+    }
+    let drop = start - sum / n as f64;
+    assert!(
+        drop.abs() < 0.075 * dx,
+        "the level over the flat bed moved by {:.2} mm ({:.3} dx)",
+        drop * 1e3,
+        drop / dx
+    );
+    // The post's particles next to the water, on its seaward face, carry ρ g (d − y).
+    let p = &sim.particles;
+    let post = sim.bodies().index("post").expect("the post is a body") as u16;
+    let (mut checked, mut worst) = (0, 0.0f64);
+    for i in 0..p.len() {
+        let (x, y) = (p.pos[i].x, p.pos[i].y);
+        if p.body[i] == post && (x - (0.4 + 0.5 * dx)).abs() < 1e-9 && y < 0.15 {
+            let want = 1000.0 * 9.81 * (0.2 - y);
+            worst = worst.max((p.press[i] - want).abs() / want);
+            checked += 1;
+        }
+    }
+    assert!(checked >= 2 && worst < 0.1, "{checked} particles, worst {worst:.3}");
 }
 
 /// Still water drifted away from hydrostatic (dP/dy 0.95 ρ0 g after 10 s, 0.76

@@ -221,6 +221,10 @@ pub struct BodySpec {
     /// Tangential condition, as for walls.
     #[serde(default)]
     pub slip: WallSlip,
+    /// How the body's particles get their pressure, as for walls (default:
+    /// `physics.boundary`).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub boundary: Option<crate::physics::BoundaryModel>,
 }
 
 /// How a mooring line pulls.

@@ -18,7 +18,7 @@ use crate::kernel::KernelKind;
 use crate::math::{vector, Coords, Real, Vector, DIM};
 use crate::monitors::Monitor;
 use crate::physics::{
-    interface_pressure, ContinuityForm, LaminarModel, PairParams, PhaseParams, SphParams,
+    interface_pressure, BoundaryModel, ContinuityForm, LaminarModel, PairParams, PhaseParams, SphParams,
     SurfaceTension,
 };
 use crate::waves::{Paddle, RegularPaddle, TableInterpolation, TablePaddle};
@@ -125,6 +125,8 @@ pub struct Wall {
     pub phase: u8,
     /// Left out of the viscous terms.
     pub free_slip: bool,
+    /// How its particles get their pressure.
+    pub boundary: BoundaryModel,
 }
 
 /// A solid body, resolved: where it is at rest and how it moves.
@@ -143,6 +145,8 @@ pub struct SolidBody {
     pub phase: u8,
     /// Left out of the viscous terms.
     pub free_slip: bool,
+    /// How its particles get their pressure.
+    pub boundary: BoundaryModel,
 }
 
 /// The wavemaker, resolved: the paddle wall and its motion.
@@ -307,6 +311,12 @@ impl Case {
             .iter()
             .map(|w| w.free_slip)
             .chain(case.solids.iter().map(|s| s.free_slip))
+            .collect();
+        params.boundary_of = case
+            .walls
+            .iter()
+            .map(|w| w.boundary)
+            .chain(case.solids.iter().map(|s| s.boundary))
             .collect();
         let support = crate::simulation::AnyKernel::new(spec.kernel, h).support();
         for s in &case.solids {
@@ -703,6 +713,7 @@ fn physics(
         background_pressure: phys.background_pressure,
         free_slip: Vec::new(),
         boundary: phys.boundary,
+        boundary_of: Vec::new(),
     })
 }
 
@@ -981,6 +992,7 @@ fn walls(
             side: w.side,
             phase,
             free_slip: w.slip == WallSlip::FreeSlip,
+            boundary: w.boundary.unwrap_or(params.boundary),
         });
     }
     Ok(out)
@@ -1064,6 +1076,7 @@ fn solids(case: &Case, params: &SphParams) -> Result<Vec<SolidBody>, CaseError> 
             motion,
             phase,
             free_slip: b.slip == WallSlip::FreeSlip,
+            boundary: b.boundary.unwrap_or(params.boundary),
         };
         body_in_domain(k, &body, case)?;
         body_clear_of_walls(k, &body, case)?;

@@ -150,8 +150,11 @@ pub struct SphParams {
     pub background_pressure: Real,
     /// For each wall group, whether the wall is free-slip (left out of the viscous terms).
     pub free_slip: Vec<bool>,
-    /// How the boundary particles get their pressure.
+    /// How the boundary particles get their pressure, unless `boundary_of` says otherwise.
     pub boundary: BoundaryModel,
+    /// For each wall group, how its particles get their pressure (a wall or body may choose
+    /// its own; a group past the end takes `boundary`).
+    pub boundary_of: Vec<BoundaryModel>,
 }
 
 impl Default for SphParams {
@@ -173,6 +176,7 @@ impl Default for SphParams {
             background_pressure: 0.0,
             free_slip: Vec::new(),
             boundary: BoundaryModel::Dynamic,
+            boundary_of: Vec::new(),
         }
     }
 }
@@ -192,6 +196,21 @@ impl SphParams {
         } else {
             self.pairs[a as usize * self.phases.len() + b as usize]
         }
+    }
+
+    /// How the particles of boundary group `group` get their pressure.
+    #[inline(always)]
+    pub fn boundary_at(&self, group: u16) -> BoundaryModel {
+        self.boundary_of
+            .get(group as usize)
+            .copied()
+            .unwrap_or(self.boundary)
+    }
+
+    /// Whether any boundary group takes its pressure from the fluid (Adami).
+    pub fn any_adami(&self) -> bool {
+        self.boundary == BoundaryModel::Adami
+            || self.boundary_of.contains(&BoundaryModel::Adami)
     }
 
     /// Whether boundary group `g` is free-slip.

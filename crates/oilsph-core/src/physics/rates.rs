@@ -488,7 +488,7 @@ fn wall_pair<K: Kernel>(
 /// A boundary particle: continuity over its fluid neighbours only, in the case's form. In
 /// the volume form its relative compression is that of the fluid next to it, whatever that
 /// fluid's density, so with pressure-matched phases (the same B) a wall pushes back on oil
-/// and water alike. With [`BoundaryModel::Adami`] the walls' density is set from the fluid
+/// and water alike. A body with [`BoundaryModel::Adami`] has its density set from the fluid
 /// before this stage ([`super::wall_extrapolation`]) and not evolved: the rate is zero.
 ///
 /// With `pre.boundary_loads` for its body, also the acceleration that the fluid gives the particle: for
@@ -503,7 +503,7 @@ fn boundary_particle<K: Kernel>(
     pre: PrePass<'_>,
     i: usize,
 ) -> (Vector, Real, RateInfo) {
-    let adami = params.boundary == BoundaryModel::Adami;
+    let adami = params.boundary_at(p.body[i]) == BoundaryModel::Adami;
     let loads = pre
         .boundary_loads
         .get(p.body[i] as usize)

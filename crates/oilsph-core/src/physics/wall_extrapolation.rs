@@ -39,17 +39,20 @@
 //!   that tripled the kinetic energy of the oil-beach case by t = 6 s
 //!   (`docs/oil-beach-study.md`).
 //!
-//! The wall particles' density is then not evolved by the continuity equation.
+//! The wall particles' density is then not evolved by the continuity equation. Only the
+//! bodies whose boundary model is Adami's ([`SphParams::boundary_at`]) take part: the
+//! particles of a body with dynamic boundary particles keep the density they evolve.
 
 use crate::bodies::ThinPlate;
 use crate::kernel::Kernel;
 use crate::math::{Real, Vector};
 use crate::neighbours::CellGrid;
 use crate::particles::{Kind, Particles, NO_THIN};
-use crate::physics::SphParams;
+use crate::physics::{BoundaryModel, SphParams};
 use rayon::prelude::*;
 
-/// Sets P and ρ of every boundary particle from its fluid neighbours by Adami's equation.
+/// Sets P and ρ of every boundary particle of an Adami body from its fluid neighbours by
+/// Adami's equation (the others, and the fluid, are left as they are).
 /// `accel(i)` is the acceleration (m/s²) of boundary particle i. A particle of a thin plate
 /// (`Particles::thin`, an index into `thin`) takes one value from the fluid on each side:
 /// P and ρ from the side of the plate's normal, and `back[i]` = (P, ρ) from the other side
@@ -67,6 +70,9 @@ pub fn apply<K: Kernel>(
     back: &mut Vec<(Real, Real)>,
 ) {
     let p_b = params.background_pressure;
+    let extrapolated = |p: &Particles, i: usize| {
+        p.kind[i].is_boundary() && params.boundary_at(p.body[i]) == BoundaryModel::Adami
+    };
     let supp2 = kernel.support() * kernel.support();
     let pr: &Particles = p;
     // Adami's sum over the fluid neighbours j of wall particle i that `keep(j)` admits,
@@ -117,7 +123,7 @@ pub fn apply<K: Kernel>(
     };
     buf.clear();
     buf.par_extend((0..pr.len()).into_par_iter().with_min_len(256).map(|i| {
-        if pr.kind[i] == Kind::Fluid {
+        if !extrapolated(pr, i) {
             return [pr.press[i], pr.press[i]];
         }
         match pr.thin[i] {
@@ -134,11 +140,23 @@ pub fn apply<K: Kernel>(
         }
     }));
     let phases = &params.phases;
+    back.clear();
+    if !thin.is_empty() {
+        back.par_extend((0..pr.len()).into_par_iter().with_min_len(1024).map(|i| {
+            if extrapolated(pr, i) {
+                let v = buf[i][1];
+                (v, phases[pr.phase[i] as usize].eos.density(v - p_b))
+            } else {
+                (pr.press[i], pr.rho[i])
+            }
+        }));
+    }
     let Particles {
         press,
         rho,
         kind,
         phase,
+        body,
         ..
     } = p;
     press
@@ -146,23 +164,15 @@ pub fn apply<K: Kernel>(
         .zip(rho.par_iter_mut())
         .zip(kind.par_iter())
         .zip(phase.par_iter())
+        .zip(body.par_iter())
         .zip(buf.par_iter())
         .with_min_len(1024)
-        .for_each(|((((pw, rw), k), &ph), new)| {
-            if k.is_boundary() {
+        .for_each(|(((((pw, rw), k), &ph), &b), new)| {
+            if k.is_boundary() && params.boundary_at(b) == BoundaryModel::Adami {
                 *pw = new[0];
                 *rw = phases[ph as usize].eos.density(new[0] - p_b);
             }
         });
-    back.clear();
-    if !thin.is_empty() {
-        back.par_extend(
-            buf.par_iter()
-                .zip(phase.par_iter())
-                .with_min_len(1024)
-                .map(|(new, &ph)| (new[1], phases[ph as usize].eos.density(new[1] - p_b))),
-        );
-    }
 }
 
 #[cfg(test)]
@@ -349,5 +359,42 @@ mod tests {
             (fast - RHO0 * 20.0 * 10.0).abs() < 0.01 * RHO0 * 200.0,
             "{fast}"
         );
+    }
+
+    /// A body with dynamic boundary particles keeps the density it evolved when the others
+    /// take theirs from the fluid: the bed (group 0, Adami) takes the hydrostatic pressure,
+    /// the side wall (group 1, dynamic) is left exactly as it was.
+    #[test]
+    fn only_adami_bodies_take_their_pressure_from_the_fluid() {
+        let mut prm = params();
+        prm.boundary = BoundaryModel::Dynamic;
+        prm.boundary_of = vec![BoundaryModel::Adami, BoundaryModel::Dynamic];
+        let mut p = column(20, 30, &prm);
+        let marked = 1002.5;
+        for i in 0..p.len() {
+            if p.kind[i] == Kind::Boundary && p.pos[i].x < 0.0 && p.pos[i].y > 0.0 {
+                p.body[i] = 1;
+                p.rho[i] = marked;
+                p.press[i] = prm.phases[0].eos.pressure(marked);
+            }
+        }
+        run(&mut p, &prm, Vector::ZERO);
+        let top = 30.0 * DX;
+        let (mut side, mut bed) = (0, 0);
+        for i in 0..p.len() {
+            if p.kind[i] != Kind::Boundary {
+                continue;
+            }
+            if p.body[i] == 1 {
+                assert_eq!(p.rho[i], marked);
+                assert_eq!(p.press[i], prm.phases[0].eos.pressure(marked));
+                side += 1;
+            } else if (0.05..0.15).contains(&p.pos[i].x) && p.pos[i].y > -0.02 {
+                let exact = RHO0 * 9.81 * (top - p.pos[i].y);
+                assert!((p.press[i] - exact).abs() < 0.01 * exact, "{}", p.press[i]);
+                bed += 1;
+            }
+        }
+        assert!(side > 100 && bed >= 10, "{side} {bed}");
     }
 }
