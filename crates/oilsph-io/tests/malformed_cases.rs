@@ -1336,6 +1336,13 @@ cfl = 1.5
         expect: &["walls[0].slip", "unknown variant `slippery`", "free_slip"],
     },
 
+    wall_boundary_unknown: Row {
+        text: TWO_PHASE,
+        overrides: &["walls.0.boundary=\"ghost\""],
+        stage: Stage::Parse,
+        expect: &["walls[0].boundary", "unknown variant `ghost`", "adami"],
+    },
+
     background_pressure_negative: Row {
         text: TWO_PHASE,
         overrides: &["physics.background_pressure=-100.0"],
