@@ -236,11 +236,11 @@ integrator = "verlet"
 
 /// On the sloped beach, Adami walls let the still water creep towards the wall (the first
 /// particles, which the lattice leaves 0.5–1.5 dx from the slope, come to 0.25 dx of it)
-/// and the level over the flat bed falls by 0.2 dx within 2 s (measured: 4.7 mm at
-/// dx = 0.02 m); dynamic boundary particles keep the fluid 0.5 dx from the slope. With the
-/// beach dynamic and the post Adami the level, averaged over 1–3 s, stays within 0.075 dx
-/// (measured 0.4 mm), and the post's particles carry the hydrostatic pressure of their depth
-/// (extrapolated, not evolved).
+/// and the level over the flat bed (twice the particles' mean height), averaged over 1–3 s,
+/// falls by 9.5 mm (0.47 dx at dx = 0.02 m); dynamic boundary particles keep the fluid
+/// 0.5 dx from the slope. With the beach dynamic and the post Adami the level stays within
+/// 0.075 dx (measured 0.58 mm), and the post's particles carry the hydrostatic pressure of
+/// their depth (extrapolated, not evolved).
 #[test]
 fn a_dynamic_beach_keeps_the_still_water_level_beside_an_adami_body() {
     let dx = 0.02;

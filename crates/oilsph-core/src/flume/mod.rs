@@ -639,6 +639,7 @@ mod tests {
             side: Default::default(),
             phase: None,
             slip: Default::default(),
+            boundary: None,
         }
     }
 

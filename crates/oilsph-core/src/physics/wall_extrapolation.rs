@@ -197,6 +197,7 @@ mod tests {
                 c0: 20.0,
                 mu: 1e-3,
             }],
+            boundary: BoundaryModel::Adami,
             ..SphParams::default()
         }
     }
