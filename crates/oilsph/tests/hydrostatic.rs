@@ -284,7 +284,10 @@ fn a_dynamic_beach_keeps_the_still_water_level_beside_an_adami_body() {
             checked += 1;
         }
     }
-    assert!(checked >= 2 && worst < 0.1, "{checked} particles, worst {worst:.3}");
+    assert!(
+        checked >= 2 && worst < 0.1,
+        "{checked} particles, worst {worst:.3}"
+    );
 }
 
 /// Still water drifted away from hydrostatic (dP/dy 0.95 ρ0 g after 10 s, 0.76

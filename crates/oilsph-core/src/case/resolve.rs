@@ -18,8 +18,8 @@ use crate::kernel::KernelKind;
 use crate::math::{vector, Coords, Real, Vector, DIM};
 use crate::monitors::Monitor;
 use crate::physics::{
-    interface_pressure, BoundaryModel, ContinuityForm, LaminarModel, PairParams, PhaseParams, SphParams,
-    SurfaceTension,
+    interface_pressure, BoundaryModel, ContinuityForm, LaminarModel, PairParams, PhaseParams,
+    SphParams, SurfaceTension,
 };
 use crate::waves::{Paddle, RegularPaddle, TableInterpolation, TablePaddle};
 

@@ -209,8 +209,7 @@ impl SphParams {
 
     /// Whether any boundary group takes its pressure from the fluid (Adami).
     pub fn any_adami(&self) -> bool {
-        self.boundary == BoundaryModel::Adami
-            || self.boundary_of.contains(&BoundaryModel::Adami)
+        self.boundary == BoundaryModel::Adami || self.boundary_of.contains(&BoundaryModel::Adami)
     }
 
     /// Whether boundary group `g` is free-slip.
