@@ -230,10 +230,7 @@ impl CheckReport {
                 b.particles,
                 b.motion,
                 if b.free_slip { ", free-slip" } else { "" },
-                match b.boundary {
-                    BoundaryModel::Dynamic => "dynamic",
-                    BoundaryModel::Adami => "adami",
-                }
+                b.boundary.name()
             ));
         }
         for ph in &self.phases {

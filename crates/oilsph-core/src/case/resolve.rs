@@ -306,18 +306,12 @@ impl Case {
         name_walls(&mut case.walls, spec, case.wavemaker.as_ref());
         case.solids = solids(&case, &params)?;
         unique_body_names(&case)?;
-        params.free_slip = case
+        (params.free_slip, params.boundary_of) = case
             .walls
             .iter()
-            .map(|w| w.free_slip)
-            .chain(case.solids.iter().map(|s| s.free_slip))
-            .collect();
-        params.boundary_of = case
-            .walls
-            .iter()
-            .map(|w| w.boundary)
-            .chain(case.solids.iter().map(|s| s.boundary))
-            .collect();
+            .map(|w| (w.free_slip, w.boundary))
+            .chain(case.solids.iter().map(|s| (s.free_slip, s.boundary)))
+            .unzip();
         let support = crate::simulation::AnyKernel::new(spec.kernel, h).support();
         for s in &case.solids {
             summary.push(solid_summary(s, support, dx));

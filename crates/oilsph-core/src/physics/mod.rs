@@ -73,6 +73,16 @@ pub enum BoundaryModel {
     Adami,
 }
 
+impl BoundaryModel {
+    /// The case-file name: `dynamic` or `adami`.
+    pub fn name(self) -> &'static str {
+        match self {
+            Self::Dynamic => "dynamic",
+            Self::Adami => "adami",
+        }
+    }
+}
+
 /// Surface tension model (see [`surface_tension`]).
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Serialize, Deserialize)]
 #[serde(rename_all = "snake_case")]
@@ -205,6 +215,12 @@ impl SphParams {
             .get(group as usize)
             .copied()
             .unwrap_or(self.boundary)
+    }
+
+    /// Whether a particle of `kind` in group `group` takes its pressure from the fluid.
+    #[inline(always)]
+    pub fn is_extrapolated(&self, kind: crate::particles::Kind, group: u16) -> bool {
+        kind.is_boundary() && self.boundary_at(group) == BoundaryModel::Adami
     }
 
     /// Whether any boundary group takes its pressure from the fluid (Adami).

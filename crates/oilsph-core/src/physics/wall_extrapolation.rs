@@ -48,7 +48,7 @@ use crate::kernel::Kernel;
 use crate::math::{Real, Vector};
 use crate::neighbours::CellGrid;
 use crate::particles::{Kind, Particles, NO_THIN};
-use crate::physics::{BoundaryModel, SphParams};
+use crate::physics::SphParams;
 use rayon::prelude::*;
 
 /// Sets P and ρ of every boundary particle of an Adami body from its fluid neighbours by
@@ -70,9 +70,7 @@ pub fn apply<K: Kernel>(
     back: &mut Vec<(Real, Real)>,
 ) {
     let p_b = params.background_pressure;
-    let extrapolated = |p: &Particles, i: usize| {
-        p.kind[i].is_boundary() && params.boundary_at(p.body[i]) == BoundaryModel::Adami
-    };
+    let extrapolated = |p: &Particles, i: usize| params.is_extrapolated(p.kind[i], p.body[i]);
     let supp2 = kernel.support() * kernel.support();
     let pr: &Particles = p;
     // Adami's sum over the fluid neighbours j of wall particle i that `keep(j)` admits,
@@ -168,7 +166,7 @@ pub fn apply<K: Kernel>(
         .zip(buf.par_iter())
         .with_min_len(1024)
         .for_each(|(((((pw, rw), k), &ph), &b), new)| {
-            if k.is_boundary() && params.boundary_at(b) == BoundaryModel::Adami {
+            if params.is_extrapolated(*k, b) {
                 *pw = new[0];
                 *rw = phases[ph as usize].eos.density(new[0] - p_b);
             }
@@ -181,7 +179,7 @@ mod tests {
     use crate::eos::Tait;
     use crate::kernel::WendlandC2;
     use crate::particles::{NewParticle, ParticleScratch};
-    use crate::physics::PhaseParams;
+    use crate::physics::{BoundaryModel, PhaseParams};
 
     const DX: Real = 0.01;
     const RHO0: Real = 1000.0;
