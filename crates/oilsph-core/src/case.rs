@@ -165,6 +165,18 @@ pub struct DomainSpec {
     pub min: Coords,
     /// Upper corner (m).
     pub max: Coords,
+    /// The axes along which the domain is periodic (a particle leaving at one end enters
+    /// at the other); only x today.
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
+    pub periodic: Vec<PeriodicAxis>,
+}
+
+/// An axis along which the domain can be periodic.
+#[derive(Clone, Copy, Debug, Serialize, Deserialize, PartialEq, Eq)]
+#[serde(rename_all = "lowercase")]
+pub enum PeriodicAxis {
+    /// The horizontal axis.
+    X,
 }
 
 /// Rule for the smoothing length.

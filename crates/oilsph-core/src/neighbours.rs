@@ -6,6 +6,12 @@
 //! (ix − 1 … ix + 1) are one contiguous range. The neighbours of particle i are then found in
 //! 3^(D−1) contiguous index ranges (3 in 2D, 9 in 3D), which is what makes the pair loop
 //! cache-friendly. Candidates still have to be checked against r < 2h.
+//!
+//! **Periodic in x.** With [`CellGrid::periodic_x`] the cells tile the period L exactly
+//! (⌊L/2h⌋ ≥ 3 of them), and the cells at either end of a row see the row's other end: a
+//! row then gives two ranges, the second with the offset ±L e_x that brings particle i's
+//! image next to its candidates (r_ij = r_i + offset − r_j, the minimum image). Positions
+//! are kept in [x_min, x_min + L) by [`CellGrid::wrap`].
 
 use crate::math::{Real, Vector, DIM};
 use rayon::prelude::*;
@@ -14,12 +20,53 @@ use std::ops::Range;
 /// Number of contiguous rows of cells around a particle (3^(D−1)).
 pub const ROWS: usize = 3usize.pow(DIM as u32 - 1);
 
+/// Most ranges of candidates one particle can have: a row split in two at a periodic end.
+pub const MAX_RANGES: usize = 2 * ROWS;
+
+/// A contiguous range of candidate neighbours, with the offset that brings particle i's
+/// image next to them: r_ij = r_i + `offset` − r_j (zero unless the range lies across a
+/// periodic end).
+#[derive(Clone, Debug, PartialEq)]
+pub struct NeighbourRange {
+    /// Sorted particle indices.
+    pub range: Range<usize>,
+    /// Added to r_i (m).
+    pub offset: Vector,
+}
+
+/// The candidate neighbours of one particle: up to [`MAX_RANGES`] ranges.
+#[derive(Clone, Debug)]
+pub struct Neighbourhood {
+    ranges: [NeighbourRange; MAX_RANGES],
+    len: usize,
+}
+
+impl Neighbourhood {
+    /// The ranges, in order.
+    #[inline]
+    pub fn ranges(&self) -> &[NeighbourRange] {
+        &self.ranges[..self.len]
+    }
+}
+
+impl IntoIterator for Neighbourhood {
+    type Item = NeighbourRange;
+    type IntoIter = std::iter::Take<std::array::IntoIter<NeighbourRange, MAX_RANGES>>;
+    #[inline]
+    fn into_iter(self) -> Self::IntoIter {
+        self.ranges.into_iter().take(self.len)
+    }
+}
+
 /// A uniform grid of cells with particles sorted by cell.
 #[derive(Clone, Debug)]
 pub struct CellGrid {
     origin: Vector,
-    inv_cell: Real,
+    /// 1 / cell side along each axis (1/m).
+    inv_cell: [Real; DIM],
     dims: [usize; DIM],
+    /// The period along x (m), when the domain is periodic in x.
+    period_x: Option<Real>,
     /// `cell_start[c]..cell_start[c + 1]` are the (sorted) particles of cell c.
     cell_start: Vec<u32>,
     /// Cell of each particle, in sorted order after [`CellGrid::sort`].
@@ -47,13 +94,53 @@ impl CellGrid {
         let ncells: usize = dims.iter().product();
         Self {
             origin: min,
-            inv_cell: 1.0 / side,
+            inv_cell: [1.0 / side; DIM],
             dims,
+            period_x: None,
             cell_start: vec![0; ncells + 1],
             cell_of: Vec::new(),
             perm: Vec::new(),
             unsorted_cells: Vec::new(),
         }
+    }
+
+    /// A grid covering [`min`, `max`] as [`CellGrid::new`], periodic in x with the period
+    /// L = `max.x − min.x`: the cells along x are cut to tile the period exactly, each at
+    /// least `cell` wide. `None` when fewer than three cells fit (a particle would then see
+    /// one cell twice).
+    pub fn new_periodic_x(min: Vector, max: Vector, cell: Real) -> Option<Self> {
+        let mut grid = Self::new(min, max, cell);
+        let period = max.x - min.x;
+        let n = (period / cell).floor();
+        if n.is_nan() || n < 3.0 {
+            return None;
+        }
+        let n = n as usize;
+        grid.inv_cell[0] = n as Real / period;
+        grid.dims[0] = n;
+        let ncells: usize = grid.dims.iter().product();
+        grid.cell_start = vec![0; ncells + 1];
+        grid.period_x = Some(period);
+        Some(grid)
+    }
+
+    /// The period along x (m), when the grid is periodic in x.
+    pub fn period_x(&self) -> Option<Real> {
+        self.period_x
+    }
+
+    /// `r` moved by whole periods into [x_min, x_min + L) (unchanged without a period).
+    #[inline]
+    pub fn wrap(&self, mut r: Vector) -> Vector {
+        if let Some(l) = self.period_x {
+            let x0 = self.origin.x;
+            if r.x >= x0 + l {
+                r.x -= l;
+            } else if r.x < x0 {
+                r.x += l;
+            }
+        }
+        r
     }
 
     /// Number of cells along each axis.
@@ -63,11 +150,12 @@ impl CellGrid {
 
     #[inline]
     fn coords_of(&self, p: Vector) -> [usize; DIM] {
-        let rel = ((p - self.origin) * self.inv_cell).to_array();
+        let rel = (p - self.origin).to_array();
         let mut c = [0usize; DIM];
         for d in 0..DIM {
+            let rel_d = rel[d] * self.inv_cell[d];
             // Clamped: particles outside the domain are caught by the stability check.
-            let v = rel[d].floor();
+            let v = rel_d.floor();
             c[d] = if v.is_nan() || v < 0.0 {
                 0
             } else {
@@ -120,19 +208,38 @@ impl CellGrid {
     }
 
     /// The contiguous index ranges that hold every candidate neighbour of sorted particle
-    /// `i` (itself included). Valid after [`CellGrid::sort`] and the reorder.
+    /// `i` (itself included), each with the offset of i's image. Valid after
+    /// [`CellGrid::sort`] and the reorder.
     #[inline]
-    pub fn neighbour_ranges(&self, i: usize) -> [Range<usize>; ROWS] {
+    pub fn neighbour_ranges(&self, i: usize) -> Neighbourhood {
         let mut c = self.cell_of[i] as usize;
         let mut coords = [0usize; DIM];
         for (coord, &n) in coords.iter_mut().zip(&self.dims) {
             *coord = c % n;
             c /= n;
         }
+        let last = self.dims[0] - 1;
         let x0 = coords[0].saturating_sub(1);
-        let x1 = (coords[0] + 1).min(self.dims[0] - 1);
-        let mut out: [Range<usize>; ROWS] = std::array::from_fn(|_| 0..0);
-        for (row, slot) in out.iter_mut().enumerate() {
+        let x1 = (coords[0] + 1).min(last);
+        // Across a periodic end: the row's other end cell, and the offset of i's image.
+        let wrap = self.period_x.and_then(|l| {
+            if coords[0] == 0 {
+                Some((last, Vector::X * l))
+            } else if coords[0] == last {
+                Some((0, Vector::X * -l))
+            } else {
+                None
+            }
+        });
+        let empty = || NeighbourRange {
+            range: 0..0,
+            offset: Vector::ZERO,
+        };
+        let mut out = Neighbourhood {
+            ranges: std::array::from_fn(|_| empty()),
+            len: 0,
+        };
+        for row in 0..ROWS {
             // Offsets −1, 0, +1 in each of the axes 1..D, encoded in base 3.
             let mut code = row;
             let mut cc = coords;
@@ -147,12 +254,26 @@ impl CellGrid {
                 }
                 cc[d] = v as usize;
             }
-            if inside {
-                cc[0] = x0;
-                let a = self.linear(cc);
-                cc[0] = x1;
-                let b = self.linear(cc);
-                *slot = self.cell_start[a] as usize..self.cell_start[b + 1] as usize;
+            if !inside {
+                continue;
+            }
+            cc[0] = x0;
+            let a = self.linear(cc);
+            cc[0] = x1;
+            let b = self.linear(cc);
+            out.ranges[out.len] = NeighbourRange {
+                range: self.cell_start[a] as usize..self.cell_start[b + 1] as usize,
+                offset: Vector::ZERO,
+            };
+            out.len += 1;
+            if let Some((x, offset)) = wrap {
+                cc[0] = x;
+                let k = self.linear(cc);
+                out.ranges[out.len] = NeighbourRange {
+                    range: self.cell_start[k] as usize..self.cell_start[k + 1] as usize,
+                    offset,
+                };
+                out.len += 1;
             }
         }
         out
@@ -176,16 +297,16 @@ mod tests {
     use super::*;
     use proptest::prelude::*;
 
-    fn grid_neighbours(pos: &[Vector], min: Vector, max: Vector, radius: Real) -> Vec<Vec<u32>> {
-        let mut grid = CellGrid::new(min, max, radius);
+    fn neighbours_of(grid: &mut CellGrid, pos: &[Vector], radius: Real) -> Vec<Vec<u32>> {
         let perm = grid.sort(pos).to_vec();
         let sorted: Vec<Vector> = perm.iter().map(|&k| pos[k as usize]).collect();
         let mut out = vec![Vec::new(); pos.len()];
         for i in 0..sorted.len() {
             let mut list: Vec<u32> = Vec::new();
             for r in grid.neighbour_ranges(i) {
-                for j in r {
-                    if j != i && sorted[i].distance_squared(sorted[j]) < radius * radius {
+                let ri = sorted[i] + r.offset;
+                for j in r.range {
+                    if j != i && ri.distance_squared(sorted[j]) < radius * radius {
                         list.push(perm[j]);
                     }
                 }
@@ -194,6 +315,26 @@ mod tests {
             out[perm[i] as usize] = list;
         }
         out
+    }
+
+    fn grid_neighbours(pos: &[Vector], min: Vector, max: Vector, radius: Real) -> Vec<Vec<u32>> {
+        neighbours_of(&mut CellGrid::new(min, max, radius), pos, radius)
+    }
+
+    /// Brute force with the minimum image along x (period `l`).
+    fn brute_force_periodic(pos: &[Vector], radius: Real, l: Real) -> Vec<Vec<u32>> {
+        (0..pos.len())
+            .map(|i| {
+                (0..pos.len())
+                    .filter(|&j| {
+                        let mut d = pos[i] - pos[j];
+                        d.x -= l * (d.x / l).round();
+                        j != i && d.length_squared() < radius * radius
+                    })
+                    .map(|j| j as u32)
+                    .collect()
+            })
+            .collect()
     }
 
     proptest! {
@@ -211,6 +352,45 @@ mod tests {
                 prop_assert_eq!(&got[i], &w);
             }
         }
+    }
+
+    proptest! {
+        #![proptest_config(ProptestConfig::with_cases(64))]
+        #[test]
+        fn a_periodic_grid_finds_the_minimum_image_neighbours(
+            pts in prop::collection::vec((0.0f64..3.0, 0.0f64..2.0), 1..300),
+            radius in 0.05f64..1.0,
+        ) {
+            let pos: Vec<Vector> = pts.iter().map(|&(x, y)| Vector::new(x, y)).collect();
+            let (min, max) = (Vector::ZERO, Vector::new(3.0, 2.0));
+            let mut grid = CellGrid::new_periodic_x(min, max, radius).unwrap();
+            let got = neighbours_of(&mut grid, &pos, radius);
+            let want = brute_force_periodic(&pos, radius, 3.0);
+            for i in 0..pos.len() {
+                prop_assert_eq!(&got[i], &want[i]);
+            }
+        }
+    }
+
+    #[test]
+    fn a_period_of_fewer_than_three_cells_is_refused() {
+        let (min, max) = (Vector::ZERO, Vector::new(1.0, 1.0));
+        assert!(CellGrid::new_periodic_x(min, max, 0.34).is_none());
+        let grid = CellGrid::new_periodic_x(min, max, 0.33).unwrap();
+        assert_eq!(grid.dims()[0], 3);
+        assert_eq!(grid.period_x(), Some(1.0));
+    }
+
+    #[test]
+    fn wrap_moves_positions_by_whole_periods_into_the_domain() {
+        let grid =
+            CellGrid::new_periodic_x(Vector::new(-1.0, 0.0), Vector::new(2.0, 1.0), 0.5).unwrap();
+        assert_eq!(grid.wrap(Vector::new(2.25, 0.5)), Vector::new(-0.75, 0.5));
+        assert_eq!(grid.wrap(Vector::new(-1.25, 0.5)), Vector::new(1.75, 0.5));
+        assert_eq!(grid.wrap(Vector::new(2.0, 0.5)), Vector::new(-1.0, 0.5));
+        assert_eq!(grid.wrap(Vector::new(0.5, 0.5)), Vector::new(0.5, 0.5));
+        let open = CellGrid::new(Vector::new(-1.0, 0.0), Vector::new(2.0, 1.0), 0.5);
+        assert_eq!(open.wrap(Vector::new(2.25, 0.5)), Vector::new(2.25, 0.5));
     }
 
     #[test]

@@ -66,6 +66,9 @@ pub struct SphSystem {
     pub bodies: Bodies,
     /// Scratch for the extrapolated wall pressures (Adami walls).
     wall_buf: Vec<[Real; 2]>,
+    /// The velocity the laminar viscosity sees of each particle, with Adami no-slip walls
+    /// (empty otherwise).
+    wall_vel: Vec<Vector>,
     /// Adami walls with thin plates: each particle's (P, ρ) seen from its plate's back.
     back: Vec<(Real, Real)>,
     /// For every particle, the thin plate within one support of it (with thin plates).
@@ -145,6 +148,7 @@ impl SphSystem {
             kernel,
             grid,
             wall_buf,
+            wall_vel,
             back,
             bodies,
             ..
@@ -152,10 +156,10 @@ impl SphSystem {
         let thin = &bodies.thin;
         match kernel {
             AnyKernel::Wendland(k) => {
-                wall_extrapolation::apply(k, params, grid, p, accel, thin, wall_buf, back)
+                wall_extrapolation::apply(k, params, grid, p, accel, thin, wall_buf, back, wall_vel)
             }
             AnyKernel::Cubic(k) => {
-                wall_extrapolation::apply(k, params, grid, p, accel, thin, wall_buf, back)
+                wall_extrapolation::apply(k, params, grid, p, accel, thin, wall_buf, back, wall_vel)
             }
         }
     }
@@ -210,6 +214,7 @@ impl RateSystem for SphSystem {
             self.extrapolate_wall_pressure(t, p);
         } else {
             self.back.clear();
+            self.wall_vel.clear();
         }
         self.evaluations += 1;
         let Self {
@@ -221,6 +226,7 @@ impl RateSystem for SphSystem {
             grad_rho,
             near_thin,
             back,
+            wall_vel,
             bodies,
             loads,
             free_loads,
@@ -232,6 +238,7 @@ impl RateSystem for SphSystem {
             near_thin,
             thin: &bodies.thin,
             back,
+            wall_vel,
             loads: if *loads { all_loads } else { free_loads },
         };
         let info = match kernel {
@@ -252,6 +259,19 @@ impl RateSystem for SphSystem {
     fn constrain(&mut self, t: Real, p: &mut Particles) {
         self.bodies.apply(t, p);
         self.bodies.keep_fluid_out(p);
+        if self.grid.period_x().is_some() {
+            // After the wall test, which compares each step's start and end.
+            let grid = &self.grid;
+            p.pos
+                .par_iter_mut()
+                .zip(p.kind.par_iter())
+                .with_min_len(1024)
+                .for_each(|(r, &kind)| {
+                    if kind == Kind::Fluid {
+                        *r = grid.wrap(*r);
+                    }
+                });
+        }
         let phases = &self.params.phases;
         p.rho
             .par_iter_mut()
@@ -271,6 +291,7 @@ struct ThinView<'a> {
     near_thin: &'a [u16],
     thin: &'a [crate::bodies::ThinPlate],
     back: &'a [(Real, Real)],
+    wall_vel: &'a [Vector],
     loads: &'a [bool],
 }
 
@@ -299,6 +320,7 @@ fn evaluate<K: Kernel>(
         near_thin: thin.near_thin,
         thin: thin.thin,
         back: thin.back,
+        wall_vel: thin.wall_vel,
         boundary_loads: thin.loads,
     };
     rates::compute(k, params, grid, p, pre, out)
@@ -439,7 +461,17 @@ impl Simulation {
     pub fn from_case(case: Case) -> Result<Self, CaseError> {
         let s = setup::build(&case)?;
         let kernel = AnyKernel::new(case.kernel, case.h);
-        let grid = CellGrid::new(case.domain_min, case.domain_max, kernel.support());
+        let grid = match case.period_x {
+            None => CellGrid::new(case.domain_min, case.domain_max, kernel.support()),
+            Some(_) => CellGrid::new_periodic_x(case.domain_min, case.domain_max, kernel.support())
+                .ok_or_else(|| {
+                    CaseError::new(
+                        "domain.periodic",
+                        "the period holds fewer than three kernel supports".to_string(),
+                        "make the domain longer in x, or use a smaller dx",
+                    )
+                })?,
+        };
         let mut warnings = case.warnings.clone();
         warnings.extend(s.warnings);
         Ok(Self {
@@ -456,6 +488,7 @@ impl Simulation {
                 all_loads: vec![true; s.bodies.len()],
                 bodies: s.bodies,
                 wall_buf: Vec::new(),
+                wall_vel: Vec::new(),
                 back: Vec::new(),
                 near_thin: Vec::new(),
                 grad_rho: Vec::new(),

@@ -206,6 +206,43 @@ x = 0.5
 end = 0.1
 "#;
 
+/// A valid channel periodic in x (20 × 10 water particles over a bed, a disc in the water);
+/// the periodic rows edit it through overrides.
+const PERIODIC: &str = r#"
+name = "channel"
+
+[domain]
+min = [0.0, -0.2]
+max = [1.0, 1.2]
+periodic = ["x"]
+
+[resolution]
+dx = 0.05
+
+[[phases]]
+name = "water"
+rho0 = 1000.0
+c0 = 20.0
+
+[[fluid]]
+shape = "rectangle"
+phase = "water"
+min = [0.0, 0.0]
+max = [1.0, 0.5]
+
+[[walls]]
+points = [[0.0, 0.0], [1.0, 0.0]]
+
+[[bodies]]
+name = "disc"
+shape = "circle"
+center = [0.5, 0.25]
+radius = 0.1
+
+[time]
+end = 0.1
+"#;
+
 /// The valid minimal case (VALID) with the given TOML appended: a `[[bodies]]` or
 /// `[[monitors]]` table.
 macro_rules! with {
@@ -1343,6 +1380,34 @@ cfl = 1.5
         expect: &["walls[0].boundary", "unknown variant `ghost`", "adami"],
     },
 
+    periodic_axis_unknown: Row {
+        text: PERIODIC,
+        overrides: &["domain.periodic=[\"y\"]"],
+        stage: Stage::Parse,
+        expect: &["domain.periodic", "unknown variant `y`", "x"],
+    },
+
+    periodic_period_not_whole_dx: Row {
+        text: PERIODIC,
+        overrides: &["domain.max=[1.03, 1.2]"],
+        stage: Stage::Validate,
+        expect: &["domain.periodic", "not a whole number", "multiple of dx"],
+    },
+
+    periodic_period_too_short: Row {
+        text: PERIODIC,
+        overrides: &["resolution.h_factor=4.0"],
+        stage: Stage::Validate,
+        expect: &["domain.periodic", "fewer than three kernel supports"],
+    },
+
+    periodic_body_at_the_end: Row {
+        text: PERIODIC,
+        overrides: &["bodies.0.center=[0.15, 0.25]"],
+        stage: Stage::Validate,
+        expect: &["bodies[0]", "\"disc\"", "periodic ends"],
+    },
+
     background_pressure_negative: Row {
         text: TWO_PHASE,
         overrides: &["physics.background_pressure=-100.0"],
@@ -1646,6 +1711,29 @@ fn valid_minimal_case_loads_and_validates() {
     );
     assert_eq!(case.spec.time.integrator, Scheme::PredictorCorrector);
     assert_eq!(case.spec.time.cfl, 0.2);
+}
+
+#[test]
+fn valid_periodic_channel_leaves_out_the_image_of_each_end_point() {
+    let sim = load_valid(PERIODIC, &[])
+        .simulation()
+        .expect("the channel validates");
+    let p = &sim.particles;
+    let wall: Vec<f64> = (0..p.len())
+        .filter(|&i| p.kind[i] == Kind::Boundary && p.body[i] == 0)
+        .map(|i| p.pos[i].x)
+        .collect();
+    // Every layer of the bed holds 20 particles, 0.05 m apart, none at x = 1.
+    assert!(
+        !wall.is_empty() && wall.len().is_multiple_of(20),
+        "{} bed particles",
+        wall.len()
+    );
+    assert!(wall.iter().all(|&x| (0.0..1.0 - 1e-9).contains(&x)));
+    let top_row = (0..p.len())
+        .filter(|&i| p.kind[i] == Kind::Fluid && (p.pos[i].y - 0.475).abs() < 1e-9)
+        .count();
+    assert_eq!(top_row, 20);
 }
 
 #[test]

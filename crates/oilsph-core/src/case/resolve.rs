@@ -219,6 +219,8 @@ pub struct Case {
     pub domain_min: Vector,
     /// Upper corner of the domain (m).
     pub domain_max: Vector,
+    /// The period L = max.x − min.x (m) when the domain is periodic in x.
+    pub period_x: Option<Real>,
     /// Physical parameters of the rate stage.
     pub params: SphParams,
     /// Fluid regions, in order (a later one wins where they overlap).
@@ -266,6 +268,7 @@ impl Case {
         }
         let (dx, h) = resolution(spec)?;
         let (domain_min, domain_max) = domain(spec)?;
+        let period_x = periodic(spec, dx, h, domain_min, domain_max)?;
         let phases = phases(spec)?;
         let mut params = physics(spec, phases, dx, h, &mut warnings)?;
         let time = time(spec, &params)?;
@@ -281,6 +284,7 @@ impl Case {
             kernel: spec.kernel,
             domain_min,
             domain_max,
+            period_x,
             params: SphParams::default(),
             regions,
             still_level,
@@ -315,6 +319,15 @@ impl Case {
         let support = crate::simulation::AnyKernel::new(spec.kernel, h).support();
         for s in &case.solids {
             summary.push(solid_summary(s, support, dx));
+        }
+        if let Some(l) = period_x {
+            summary.push(format!(
+                "periodic in x: period {l} m ({} particle spacings)",
+                (l / dx).round()
+            ));
+            for (k, b) in case.solids.iter().enumerate() {
+                clear_of_the_periodic_ends(k, b, &case, support)?;
+            }
         }
         case.joints = super::joints::joints(&case, &mut summary)?;
         case.moorings = super::free::moorings(&case, &params, &mut warnings, &mut summary)?;
@@ -359,6 +372,12 @@ impl Case {
     /// The kernel support 2h (m).
     pub fn support(&self) -> Real {
         crate::simulation::AnyKernel::new(self.kernel, self.h).support()
+    }
+
+    /// True when `p` (m) lies on the upper x end of a periodic domain, where it is the
+    /// image of a point on the lower end: set-up leaves such points out.
+    pub fn on_periodic_upper_end(&self, p: Vector) -> bool {
+        self.period_x.is_some() && p.x >= self.domain_max.x - 1e-6 * self.dx
     }
 
     /// True when `p` (m) lies in the domain box.
@@ -415,6 +434,72 @@ fn domain(case: &CaseSpec) -> Result<(Vector, Vector), CaseError> {
         "give domain.min and domain.max as the lower and upper corners in m",
     )?;
     Ok((vector(dmin), vector(dmax)))
+}
+
+/// The period along x (m) of a domain with `periodic = ["x"]`: a whole number of particle
+/// spacings (so that the lattice continues across the ends) and at least three cells of one
+/// kernel support (so that no particle sees a neighbour twice).
+fn periodic(
+    spec: &CaseSpec,
+    dx: Real,
+    h: Real,
+    dmin: Vector,
+    dmax: Vector,
+) -> Result<Option<Real>, CaseError> {
+    if !spec.domain.periodic.contains(&crate::case::PeriodicAxis::X) {
+        return Ok(None);
+    }
+    let l = dmax.x - dmin.x;
+    let n = l / dx;
+    check(
+        (n - n.round()).abs() <= 1e-6 * n.max(1.0),
+        "domain.periodic",
+        format!(
+            "the period max.x − min.x = {l} m is {n} particle spacings (dx = {dx} m), not a whole number"
+        ),
+        format!(
+            "make domain.max.x − domain.min.x a multiple of dx, e.g. {} m",
+            n.round().max(1.0) * dx
+        ),
+    )?;
+    let support = crate::simulation::AnyKernel::new(spec.kernel, h).support();
+    check(
+        l >= 3.0 * support,
+        "domain.periodic",
+        format!("the period {l} m holds fewer than three kernel supports ({support} m each)"),
+        format!(
+            "make the domain at least {} m long in x, or use a smaller dx",
+            3.0 * support
+        ),
+    )?;
+    Ok(Some(l))
+}
+
+/// A body in a periodic domain keeps one kernel support from both ends in x (its thin
+/// plates and its wall test do not see across the ends).
+fn clear_of_the_periodic_ends(
+    k: usize,
+    b: &SolidBody,
+    case: &Case,
+    support: Real,
+) -> Result<(), CaseError> {
+    let (lo, hi) = b.solid.bounds();
+    let (lo, hi) = match &b.motion {
+        Motion::Fixed | Motion::Free(_) => (lo, hi),
+        Motion::Prescribed(m) => {
+            let corners: Vec<Vector> = b.solid.outlines().into_iter().flatten().collect();
+            m.swept_bounds(&corners, case.time.end, 2000)
+        }
+    };
+    check(
+        lo.x - support >= case.domain_min.x && hi.x + support <= case.domain_max.x,
+        format!("bodies[{k}]"),
+        format!(
+            "body \"{}\" spans x = {} to {} m, closer than one kernel support ({support} m) to the periodic ends at {} and {} m",
+            b.name, lo.x, hi.x, case.domain_min.x, case.domain_max.x
+        ),
+        "move the body away from the ends of the periodic domain, or lengthen the domain",
+    )
 }
 
 /// The index of the phase called `name`, or an error for `field` that lists the phases.

@@ -92,8 +92,9 @@ pub fn renormalised_gradients<K: Kernel>(
         let (ri, rho_i, phase_i) = (p.pos[i], p.rho[i], p.phase[i]);
         let mut m = Tensor::ZERO;
         let mut raw = Vector::ZERO;
-        for range in grid.neighbour_ranges(i) {
-            for j in range {
+        for nr in grid.neighbour_ranges(i) {
+            let ri = ri + nr.offset;
+            for j in nr.range {
                 if j == i || p.kind[j] != Kind::Fluid || p.phase[j] != phase_i {
                     continue;
                 }
@@ -157,9 +158,9 @@ mod tests {
     ) -> (Real, Real) {
         let (dhc, eta2) = (0.1 * kernel.h() * 20.0, 0.01 * kernel.h() * kernel.h());
         let (mut plain, mut corrected) = (0.0, 0.0);
-        for range in grid.neighbour_ranges(i) {
-            for j in range {
-                let dr = p.pos[i] - p.pos[j];
+        for nr in grid.neighbour_ranges(i) {
+            for j in nr.range {
+                let dr = p.pos[i] + nr.offset - p.pos[j];
                 let r2 = dr.length_squared();
                 if j == i || r2 >= kernel.support().powi(2) {
                     continue;

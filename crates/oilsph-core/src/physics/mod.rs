@@ -228,6 +228,23 @@ impl SphParams {
         self.boundary == BoundaryModel::Adami || self.boundary_of.contains(&BoundaryModel::Adami)
     }
 
+    /// Whether the laminar viscosity sees the particles of boundary group `g` with Adami's
+    /// no-slip velocity 2 v_w − ṽ_f (an Adami body that is not free-slip, with a laminar
+    /// viscosity model).
+    #[inline(always)]
+    pub fn mirrors_wall_velocity(&self, group: u16) -> bool {
+        self.laminar != LaminarModel::None
+            && self.boundary_at(group) == BoundaryModel::Adami
+            && !self.is_free_slip(group)
+    }
+
+    /// Whether any boundary group has Adami's no-slip velocity
+    /// ([`SphParams::mirrors_wall_velocity`]).
+    pub fn any_mirrored_wall_velocity(&self) -> bool {
+        let groups = self.boundary_of.len().max(self.free_slip.len());
+        (0..groups.max(1)).any(|g| self.mirrors_wall_velocity(g as u16))
+    }
+
     /// Whether boundary group `g` is free-slip.
     #[inline(always)]
     pub fn is_free_slip(&self, group: u16) -> bool {

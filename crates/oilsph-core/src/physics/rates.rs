@@ -103,6 +103,9 @@ pub struct PrePass<'a> {
     /// Adami walls with thin plates: (P, ρ) of every particle from the side opposite its
     /// plate's normal; empty otherwise.
     pub back: &'a [(Real, Real)],
+    /// With Adami no-slip walls and a laminar viscosity: the velocity the laminar viscosity
+    /// sees of every particle ([`super::wall_extrapolation::apply`]); empty otherwise.
+    pub wall_vel: &'a [Vector],
     /// By body index: whether that body's particles gather the fluid's force on them (into
     /// `Rates::acc`); none beyond its end.
     pub boundary_loads: &'a [bool],
@@ -226,8 +229,9 @@ fn fluid_particle<K: Kernel>(
     let mut acc = Vector::ZERO;
     let mut drho = 0.0;
     let mut max_visc: Real = 0.0;
-    for range in grid.neighbour_ranges(i) {
-        for j in range {
+    for nr in grid.neighbour_ranges(i) {
+        let ri = ri + nr.offset;
+        for j in nr.range {
             let dr = ri - p.pos[j];
             let r2 = dr.length_squared();
             if r2 >= supp2 || j == i {
@@ -424,6 +428,11 @@ fn wall_pair<K: Kernel>(
     let pj = &params.phases[p.phase[j] as usize];
     let viscous = !params.is_free_slip(p.body[j]);
     let dv = me.v - p.vel[j];
+    // The laminar viscosity's velocity difference: with Adami's no-slip velocity if any.
+    let dv_laminar = match pre.wall_vel.get(j) {
+        Some(&v) => me.v - v,
+        None => dv,
+    };
     // The particle itself, then the virtual rows behind it (of a thin plate).
     for k in 0..=rows {
         let (dr, r2) = if k == 0 {
@@ -469,11 +478,17 @@ fn wall_pair<K: Kernel>(
                     let s = laminar_viscosity::morris_scalar(
                         m_j, me.mu, pj.mu, me.inv_rho, inv_rho_j, r2, f, eta2,
                     );
-                    *acc += dv * s;
+                    *acc += dv_laminar * s;
                 }
                 LaminarModel::Cleary => {
                     scalar += laminar_viscosity::cleary_scalar(
-                        me.mu, pj.mu, me.inv_rho, inv_rho_j, vdotr, r2, eta2,
+                        me.mu,
+                        pj.mu,
+                        me.inv_rho,
+                        inv_rho_j,
+                        dv_laminar.dot(dr),
+                        r2,
+                        eta2,
                     );
                 }
             }
@@ -519,8 +534,9 @@ fn boundary_particle<K: Kernel>(
     let rho_i = p.rho[i];
     let mut drho = 0.0;
     let mut acc = Vector::ZERO;
-    for range in grid.neighbour_ranges(i) {
-        for j in range {
+    for nr in grid.neighbour_ranges(i) {
+        let ri = ri + nr.offset;
+        for j in nr.range {
             if p.kind[j] != Kind::Fluid {
                 continue;
             }

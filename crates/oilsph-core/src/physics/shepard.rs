@@ -62,8 +62,9 @@ pub fn filtered_density<K: Kernel>(
         });
         let mut num = 0.0;
         let mut den = 0.0;
-        for range in grid.neighbour_ranges(i) {
-            for j in range {
+        for nr in grid.neighbour_ranges(i) {
+            let ri = ri + nr.offset;
+            for j in nr.range {
                 if p.kind[j] != Kind::Fluid || p.phase[j] != phase {
                     continue;
                 }

@@ -126,8 +126,9 @@ pub fn colour_normals<K: Kernel>(
         };
         let ri = p.pos[i];
         let mut n = Vector::ZERO;
-        for range in grid.neighbour_ranges(i) {
-            for j in range {
+        for nr in grid.neighbour_ranges(i) {
+            let ri = ri + nr.offset;
+            for j in nr.range {
                 if p.kind[j] != Kind::Fluid {
                     continue;
                 }
@@ -180,8 +181,9 @@ pub fn curvature<K: Kernel>(
         }
         let ri = p.pos[i];
         let mut kappa = 0.0;
-        for range in grid.neighbour_ranges(i) {
-            for j in range {
+        for nr in grid.neighbour_ranges(i) {
+            let ri = ri + nr.offset;
+            for j in nr.range {
                 let dr = ri - p.pos[j];
                 let r2 = dr.length_squared();
                 if r2 >= supp2 || j == i {

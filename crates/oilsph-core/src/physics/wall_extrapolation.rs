@@ -25,8 +25,18 @@
 //!   of dynamic boundary particles: a wall above the water line, whose extrapolated
 //!   pressure is negative, never sucks the fluid onto itself.
 //! - A wall particle with no fluid neighbour keeps P_b (ρ0).
-//! - The viscous terms see the wall's prescribed velocity, as with dynamic boundaries
-//!   (Adami's no-slip velocity 2 v_w − ṽ_f is not used).
+//! - The laminar viscosity of a no-slip Adami wall sees Adami's no-slip velocity
+//!   (equations 22–23),
+//!
+//!   v̂_w = 2 v_w − ṽ_f,   ṽ_f = Σ_f v_f W_wf / Σ_f W_wf,
+//!
+//!   the fluid velocity mirrored through the wall's own, so that the viscous stress makes
+//!   the velocity the wall's at the wall line, not at the wall particles: with the
+//!   prescribed velocity alone (as dynamic boundaries do) the no-slip line sits near the
+//!   first layer of wall particles, and a Poiseuille flow between walls 20 dx apart runs 15%
+//!   too fast (`crates/oilsph/tests/periodic.rs`). Continuity, the artificial viscosity and
+//!   the time step keep the prescribed velocity; so do thin plates (a mirrored velocity per
+//!   side is not built).
 //!
 //! - A thin plate (a boom's skirt, wet on both sides) has one pressure per side: each of
 //!   its particles sums the fluid on the side of the plate's normal and, apart, the fluid
@@ -56,8 +66,12 @@ use rayon::prelude::*;
 /// `accel(i)` is the acceleration (m/s²) of boundary particle i. A particle of a thin plate
 /// (`Particles::thin`, an index into `thin`) takes one value from the fluid on each side:
 /// P and ρ from the side of the plate's normal, and `back[i]` = (P, ρ) from the other side
-/// (`back` is left empty when there is no thin plate). Particles must be sorted by `grid`,
-/// and the fluid pressures current. `buf` is scratch storage.
+/// (`back` is left empty when there is no thin plate). With
+/// [`SphParams::any_mirrored_wall_velocity`], `wall_vel[i]` is the velocity the laminar
+/// viscosity sees of particle i: Adami's no-slip velocity 2 v_w − ṽ_f for the particles of
+/// the bodies [`SphParams::mirrors_wall_velocity`] names (not of thin plates), v_i for
+/// every other particle; otherwise `wall_vel` is left empty. Particles must be sorted by
+/// `grid`, and the fluid pressures current. `buf` is scratch storage.
 #[allow(clippy::too_many_arguments)]
 pub fn apply<K: Kernel>(
     kernel: &K,
@@ -68,6 +82,7 @@ pub fn apply<K: Kernel>(
     thin: &[ThinPlate],
     buf: &mut Vec<[Real; 2]>,
     back: &mut Vec<(Real, Real)>,
+    wall_vel: &mut Vec<Vector>,
 ) {
     let p_b = params.background_pressure;
     let extrapolated = |p: &Particles, i: usize| params.is_extrapolated(p.kind[i], p.body[i]);
@@ -82,8 +97,9 @@ pub fn apply<K: Kernel>(
         let n_w = n_w.unwrap_or_else(|| {
             // The wall normal into the fluid, from the fluid neighbours' positions.
             let mut towards = Vector::ZERO;
-            for range in grid.neighbour_ranges(i) {
-                for j in range {
+            for nr in grid.neighbour_ranges(i) {
+                let rw = rw + nr.offset;
+                for j in nr.range {
                     let r_fw = pr.pos[j] - rw;
                     let r2 = r_fw.length_squared();
                     if pr.kind[j] == Kind::Fluid && r2 < supp2 && keep(j) {
@@ -95,8 +111,9 @@ pub fn apply<K: Kernel>(
         });
         let mut num = 0.0;
         let mut den = 0.0;
-        for range in grid.neighbour_ranges(i) {
-            for j in range {
+        for nr in grid.neighbour_ranges(i) {
+            let rw = rw + nr.offset;
+            for j in nr.range {
                 if pr.kind[j] != Kind::Fluid || !keep(j) {
                     continue;
                 }
@@ -137,6 +154,38 @@ pub fn apply<K: Kernel>(
             }
         }
     }));
+    wall_vel.clear();
+    if params.any_mirrored_wall_velocity() {
+        wall_vel.par_extend((0..pr.len()).into_par_iter().with_min_len(256).map(|i| {
+            let vw = pr.vel[i];
+            if !pr.kind[i].is_boundary()
+                || pr.thin[i] != NO_THIN
+                || !params.mirrors_wall_velocity(pr.body[i])
+            {
+                return vw;
+            }
+            let (mut num, mut den) = (Vector::ZERO, 0.0);
+            for nr in grid.neighbour_ranges(i) {
+                let rw = pr.pos[i] + nr.offset;
+                for j in nr.range {
+                    if pr.kind[j] != Kind::Fluid {
+                        continue;
+                    }
+                    let r2 = rw.distance_squared(pr.pos[j]);
+                    if r2 < supp2 {
+                        let w = kernel.w(r2.sqrt());
+                        num += pr.vel[j] * w;
+                        den += w;
+                    }
+                }
+            }
+            if den > 0.0 {
+                vw * 2.0 - num / den
+            } else {
+                vw
+            }
+        }));
+    }
     let phases = &params.phases;
     back.clear();
     if !thin.is_empty() {
@@ -247,13 +296,65 @@ mod tests {
         p
     }
 
-    fn run(p: &mut Particles, prm: &SphParams, a: Vector) {
+    fn run(p: &mut Particles, prm: &SphParams, a: Vector) -> Vec<Vector> {
         let k = WendlandC2::new(prm.h);
         let mut grid = CellGrid::new(Vector::new(-0.1, -0.1), Vector::new(0.5, 0.5), k.support());
         let perm = grid.sort(&p.pos);
         p.reorder(perm, &mut ParticleScratch::default());
-        let (mut buf, mut back) = (Vec::new(), Vec::new());
-        apply(&k, prm, &grid, p, |_, _| a, &[], &mut buf, &mut back);
+        let (mut buf, mut back, mut wall_vel) = (Vec::new(), Vec::new(), Vec::new());
+        apply(
+            &k,
+            prm,
+            &grid,
+            p,
+            |_, _| a,
+            &[],
+            &mut buf,
+            &mut back,
+            &mut wall_vel,
+        );
+        wall_vel
+    }
+
+    /// Under fluid moving at a uniform u the laminar viscosity sees a no-slip Adami wall at
+    /// rest moving at −u (2 v_w − ṽ_f, so that the velocity is zero at the wall line), a
+    /// free-slip wall and the fluid at their own velocities; without a laminar viscosity
+    /// nothing is mirrored.
+    #[test]
+    fn a_no_slip_adami_wall_mirrors_the_fluid_velocity_for_the_laminar_viscosity() {
+        let mut prm = params();
+        prm.laminar = crate::physics::LaminarModel::Morris;
+        prm.boundary_of = vec![BoundaryModel::Adami, BoundaryModel::Adami];
+        prm.free_slip = vec![false, true];
+        let u = Vector::new(0.3, -0.1);
+        let mut p = column_moving(20, 30, &prm, u);
+        for i in 0..p.len() {
+            if p.kind[i] == Kind::Boundary && p.pos[i].x < 0.0 && p.pos[i].y > 0.0 {
+                p.body[i] = 1;
+            }
+        }
+        let wall_vel = run(&mut p, &prm, Vector::ZERO);
+        assert_eq!(wall_vel.len(), p.len());
+        let (mut bed, mut side) = (0, 0);
+        for i in 0..p.len() {
+            let near = p.pos[i].y > -3.0 * DX && (0.05..0.15).contains(&p.pos[i].x);
+            match (p.kind[i], p.body[i]) {
+                (Kind::Fluid, _) => assert_eq!(wall_vel[i], p.vel[i]),
+                (_, 1) => {
+                    assert_eq!(wall_vel[i], Vector::ZERO);
+                    side += 1;
+                }
+                _ if near => {
+                    assert!((wall_vel[i] + u).length() < 1e-12, "{}", wall_vel[i]);
+                    bed += 1;
+                }
+                _ => {}
+            }
+        }
+        assert!(bed >= 20 && side > 100, "{bed} {side}");
+        prm.laminar = crate::physics::LaminarModel::None;
+        let mut p = column_moving(20, 30, &prm, u);
+        assert!(run(&mut p, &prm, Vector::ZERO).is_empty());
     }
 
     /// Under a still column the bed takes the hydrostatic pressure of its own depth (the

@@ -103,6 +103,9 @@ fn fill_lattice(case: &Case) -> Result<Vec<(Vector, usize)>, CaseError> {
                 continue;
             };
             count[k] += 1;
+            if case.on_periodic_upper_end(p) {
+                continue;
+            }
             if case.regions[k].release.is_none() {
                 pts.push((p, k));
             } else if let Some(a) = (0..k)
@@ -251,6 +254,9 @@ fn add_wall(
             sign,
         );
         for q in crate::geometry::discretise_polyline(&off, wall.closed, dx) {
+            if case.on_periodic_upper_end(q) {
+                continue;
+            }
             if !case.inside_domain(q) {
                 return Err(CaseError::new(
                     format!("walls[{k}].points"),
