@@ -280,6 +280,9 @@ pub struct RegionSpec {
     /// this phase (an oil plume released into established waves).
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub release: Option<Real>,
+    /// Initial velocity of the region's particles (m/s); at rest if absent.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub velocity: Option<Coords>,
 }
 
 impl RegionSpec {

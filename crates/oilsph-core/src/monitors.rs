@@ -16,6 +16,16 @@
 //!   slick's leading and trailing edges (`name_P_front_x`, `name_P_rear_x`, m): the x
 //!   beyond which, and before which, a fraction q (default 0.01) of the surface
 //!   particles' mass lies. NaN when P has no particle at the surface.
+//! - **mode** (a box [x_a, x_b] × [y_a, y_b] and a wavelength λ, x_b − x_a = N λ): the
+//!   wavelength-λ Fourier component of P's layer thickness inside the box,
+//!   S = Σ_{r_i ∈ box} V_i e^{i k (x_i − x_a)}, k = 2π/λ, V_i = m_i/ρ_i, written as the
+//!   amplitude a = 2|S|/(x_b − x_a) (m, column `name_P_amplitude`) and the phase
+//!   φ = arg S (rad, `name_P_phase`): a layer of thickness d0 + a cos(k(x − x_a) − φ)
+//!   gives exactly a and φ. An interface η(x) = y0 + a cos kx crossing the box is such a
+//!   layer (P below it: thickness η − y_a; above it: y_b − η, phase shifted by π), so a
+//!   is the interface wave's amplitude whatever the wave does elsewhere (the free surface
+//!   left out of the box). The lattice's own rows contribute nothing when the box holds a
+//!   whole number of wavelengths.
 //!
 //! Sums run sequentially in storage order, so the values do not depend on the thread count.
 
@@ -60,6 +70,19 @@ pub enum Monitor {
         /// Phases reported.
         phases: Vec<u8>,
     },
+    /// The wavelength-λ part of each phase's layer thickness in a box.
+    Mode {
+        /// Name.
+        name: String,
+        /// Lower corner of the box (m).
+        min: Vector,
+        /// Upper corner of the box (m).
+        max: Vector,
+        /// Wavelength λ (m).
+        wavelength: Real,
+        /// Phases reported.
+        phases: Vec<u8>,
+    },
 }
 
 impl Monitor {
@@ -68,7 +91,8 @@ impl Monitor {
         match self {
             Monitor::Line { name, .. }
             | Monitor::Zone { name, .. }
-            | Monitor::Slick { name, .. } => name,
+            | Monitor::Slick { name, .. }
+            | Monitor::Mode { name, .. } => name,
         }
     }
 
@@ -76,7 +100,7 @@ impl Monitor {
     pub fn follow(&self) -> Option<&str> {
         match self {
             Monitor::Line { follow, .. } | Monitor::Zone { follow, .. } => follow.as_deref(),
-            Monitor::Slick { .. } => None,
+            Monitor::Slick { .. } | Monitor::Mode { .. } => None,
         }
     }
 
@@ -84,7 +108,8 @@ impl Monitor {
         match self {
             Monitor::Line { phases, .. }
             | Monitor::Zone { phases, .. }
-            | Monitor::Slick { phases, .. } => phases,
+            | Monitor::Slick { phases, .. }
+            | Monitor::Mode { phases, .. } => phases,
         }
     }
 
@@ -104,6 +129,10 @@ impl Monitor {
                     out.push(format!("{name}_{p}_front_x"));
                     out.push(format!("{name}_{p}_rear_x"));
                 }
+                Monitor::Mode { name, .. } => {
+                    out.push(format!("{name}_{p}_amplitude"));
+                    out.push(format!("{name}_{p}_phase"));
+                }
             }
         }
         out
@@ -119,6 +148,15 @@ impl Monitor {
             Monitor::Slick { name, quantile, .. } => {
                 format!("monitor {name}: slick at the free surface, edges at the {quantile} mass fractions")
             }
+            Monitor::Mode {
+                name,
+                min,
+                max,
+                wavelength,
+                ..
+            } => format!(
+                "monitor {name}: the {wavelength} m wavelength of each layer's thickness in the box {min} to {max}"
+            ),
         };
         match self.follow() {
             Some(b) => format!("{line}, moving with body {b}"),
@@ -157,6 +195,7 @@ pub fn resolve(
             MonitorKind::Line => &["x", "follow"],
             MonitorKind::Zone => &["points", "min", "max", "follow"],
             MonitorKind::Slick => &["quantile"],
+            MonitorKind::Mode => &["min", "max", "wavelength"],
         };
         for (key, is) in [
             ("x", m.x.is_some()),
@@ -165,6 +204,7 @@ pub fn resolve(
             ("max", m.max.is_some()),
             ("quantile", m.quantile.is_some()),
             ("follow", m.follow.is_some()),
+            ("wavelength", m.wavelength.is_some()),
         ] {
             if is && !used.contains(&key) {
                 return Err(CaseError::new(
@@ -292,6 +332,49 @@ pub fn resolve(
                     phases,
                 }
             }
+            MonitorKind::Mode => {
+                let (Some(a), Some(b), Some(lambda)) = (m.min, m.max, m.wavelength) else {
+                    return Err(CaseError::new(
+                        f("wavelength"),
+                        "a mode monitor needs min, max and wavelength".to_string(),
+                        "give the box as min = [x, y], max = [x, y] and the wavelength in m",
+                    ));
+                };
+                for (key, c) in [("min", a), ("max", b)] {
+                    check(
+                        coords_finite(&c),
+                        f(key),
+                        format!("must be finite coordinates in m, got {c:?}"),
+                        "give the lower and upper corners of the box in m",
+                    )?;
+                }
+                check(
+                    a[0] < b[0] && a[1] < b[1],
+                    f("min"),
+                    format!("min {a:?} must be below max {b:?} in every direction"),
+                    "give the lower and upper corners of the box in m",
+                )?;
+                let waves = (b[0] - a[0]) / lambda;
+                check(
+                    lambda.is_finite()
+                        && lambda > 0.0
+                        && waves.round() >= 1.0
+                        && (waves - waves.round()).abs() <= 1e-6 * waves,
+                    f("wavelength"),
+                    format!(
+                        "the box is {} m wide, {waves} wavelengths of {lambda} m: not a whole number",
+                        b[0] - a[0]
+                    ),
+                    "make max.x − min.x a whole number of wavelengths (the lattice's rows then give no signal)",
+                )?;
+                Monitor::Mode {
+                    name,
+                    min: vector(a),
+                    max: vector(b),
+                    wavelength: lambda,
+                    phases,
+                }
+            }
         };
         for c in monitor.columns(&names) {
             if columns.contains(&c) {
@@ -382,10 +465,43 @@ pub fn evaluate(
                     out.push(mass_quantile(&at, 1.0 - quantile));
                     out.push(mass_quantile(&at, *quantile));
                 }
+                Monitor::Mode {
+                    min,
+                    max,
+                    wavelength,
+                    ..
+                } => {
+                    let (a, phi) = mode(p, of_phase, *min, *max, *wavelength);
+                    out.push(a);
+                    out.push(phi);
+                }
             }
         }
     }
     out
+}
+
+/// The amplitude (m) and phase (rad) of the wavelength-`lambda` part of the thickness of
+/// the particles `of` inside the box [`min`, `max`] (see the module's documentation).
+fn mode(
+    p: &Particles,
+    of: impl Iterator<Item = usize>,
+    min: Vector,
+    max: Vector,
+    lambda: Real,
+) -> (Real, Real) {
+    let k = 2.0 * std::f64::consts::PI / lambda;
+    let (mut re, mut im) = (0.0, 0.0);
+    for i in of {
+        let r = p.pos[i];
+        if r.x >= min.x && r.x < max.x && r.y >= min.y && r.y < max.y {
+            let v = p.mass[i] / p.rho[i];
+            let (s, c) = (k * (r.x - min.x)).sin_cos();
+            re += v * c;
+            im += v * s;
+        }
+    }
+    (2.0 * re.hypot(im) / (max.x - min.x), im.atan2(re))
 }
 
 /// The x (m) below which a fraction `q` of the mass of the (x, m) points `sorted` (by x)
@@ -604,5 +720,53 @@ mod tests {
         assert!((v[1] - 1.95).abs() < 1e-12 && (v[2] - 1.05).abs() < 1e-12);
         // Water under the slick (10 columns of 10) and under the drop (4) is covered.
         assert!((v[3] - (399.0 - 104.0) / 399.0).abs() < 1e-12, "{}", v[3]);
+    }
+
+    /// A layer of oil whose lower interface is y = 0.5 + a cos(k x − φ) (water below it), in
+    /// thin columns: the mode monitor returns a and the phase of the thickness wave (the
+    /// thickness is d0 − a cos(kx − φ), so φ + π), and zero for a flat interface.
+    #[test]
+    fn a_mode_monitor_measures_the_amplitude_and_phase_of_an_interface_wave() {
+        let (a, phi, lambda) = (0.03, 0.7, 0.5);
+        let k = 2.0 * std::f64::consts::PI / lambda;
+        let layer = |amp: Real| {
+            let mut p = Particles::default();
+            let (nx, h) = (400, 0.001);
+            for i in 0..nx {
+                let x = (i as Real + 0.5) * 1.0 / nx as Real;
+                let eta = 0.5 + amp * (k * x - phi).cos();
+                for j in 0..1000 {
+                    let y = (j as Real + 0.5) * h;
+                    p.push(NewParticle {
+                        pos: Vector::new(x, y),
+                        vel: Vector::ZERO,
+                        rho: 1000.0,
+                        mass: 1000.0 * h / nx as Real,
+                        phase: u8::from(y > eta),
+                        kind: Kind::Fluid,
+                        body: NO_BODY,
+                    });
+                }
+            }
+            p
+        };
+        let m = Monitor::Mode {
+            name: "wave".into(),
+            min: Vector::new(0.0, 0.3),
+            max: Vector::new(1.0, 0.7),
+            wavelength: lambda,
+            phases: vec![1],
+        };
+        let v = evaluate(std::slice::from_ref(&m), &[Vector::ZERO], &layer(a), DX, 2);
+        assert!((v[0] - a).abs() < 2e-3 * a, "amplitude {}", v[0]);
+        let want = phi + std::f64::consts::PI;
+        let d = (v[1] - want).rem_euclid(2.0 * std::f64::consts::PI);
+        assert!(
+            d.min(2.0 * std::f64::consts::PI - d) < 0.01,
+            "phase {}",
+            v[1]
+        );
+        let flat = evaluate(&[m], &[Vector::ZERO], &layer(0.0), DX, 2);
+        assert!(flat[0] < 1e-12, "flat: {}", flat[0]);
     }
 }

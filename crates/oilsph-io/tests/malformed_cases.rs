@@ -1539,6 +1539,41 @@ end = 0.1
         expect: &["monitors[0].points", "points, or min and max"],
     },
 
+    monitor_mode_box_not_whole_wavelengths: Row {
+        text: with!("[[monitors]]\nname = \"wave\"\nkind = \"mode\"\nmin = [0.0, 0.2]\nmax = [1.0, 0.4]\nwavelength = 0.3\n"),
+        overrides: &[],
+        stage: Stage::Validate,
+        expect: &["monitors[0].wavelength", "not a whole number", "whole number of wavelengths"],
+    },
+
+    monitor_mode_without_a_box: Row {
+        text: with!("[[monitors]]\nname = \"wave\"\nkind = \"mode\"\nwavelength = 0.5\n"),
+        overrides: &[],
+        stage: Stage::Validate,
+        expect: &["monitors[0].wavelength", "min, max and wavelength"],
+    },
+
+    monitor_wavelength_on_a_zone: Row {
+        text: with!("[[monitors]]\nname = \"z\"\nkind = \"zone\"\nmin = [0.0, 0.2]\nmax = [1.0, 0.4]\nwavelength = 0.5\n"),
+        overrides: &[],
+        stage: Stage::Validate,
+        expect: &["monitors[0].wavelength", "not used by a zone monitor"],
+    },
+
+    fluid_velocity_not_finite: Row {
+        text: VALID,
+        overrides: &["fluid.0.velocity=[inf, 0.0]"],
+        stage: Stage::Validate,
+        expect: &["fluid[0].velocity", "finite"],
+    },
+
+    fluid_velocity_on_a_released_region: Row {
+        text: VALID,
+        overrides: &["fluid.0.release=1.0", "fluid.0.velocity=[0.5, 0.0]"],
+        stage: Stage::Validate,
+        expect: &["fluid[0].velocity", "released"],
+    },
+
     body_key_of_another_shape: Row {
         text: BODY,
         overrides: &["bodies.0.thickness=0.05"],

@@ -668,11 +668,14 @@ fn column_of(
         Monitor::Line { .. } => "past".into(),
         Monitor::Zone { .. } => "share".into(),
         Monitor::Slick { .. } => "surface_share".into(),
+        Monitor::Mode { .. } => "amplitude".into(),
     });
     let cols = m.columns(&phases);
     let want = match m {
         Monitor::Line { x, .. } => format!("{phase}_{q}_x={x:.3}"),
-        Monitor::Zone { name, .. } | Monitor::Slick { name, .. } => format!("{name}_{phase}_{q}"),
+        Monitor::Zone { name, .. } | Monitor::Slick { name, .. } | Monitor::Mode { name, .. } => {
+            format!("{name}_{phase}_{q}")
+        }
     };
     if cols.contains(&want) {
         Ok(want)

@@ -7,7 +7,7 @@
 mod common;
 use common::{oilsph, scratch};
 
-const NAMES: [&str; 15] = [
+const NAMES: [&str; 16] = [
     "dam_break",
     "hydrostatic",
     "hysing_tc1",
@@ -15,6 +15,7 @@ const NAMES: [&str; 15] = [
     "static_drop",
     "still_water",
     "oil_layer",
+    "kelvin_helmholtz",
     "regular_waves_flat",
     "cnoidal_flat",
     "solitary_flat",
@@ -214,4 +215,46 @@ fn quick_flap_makes_the_measured_waves() {
     }
     assert_eq!(out.status.code(), Some(0), "{stdout}");
     assert!(out_dir.join("wave_probe_1_m.png").is_file());
+}
+
+/// Oil sliding over water in a channel periodic in x (dx = 0.02 m, 50 particles per
+/// wavelength, the interface displaced by 3 cm): the interface wave grows at the rate of
+/// linear theory within the quick limit (measured −24%), and at 0.7 of the threshold
+/// velocity difference it does not grow but oscillates at the theory's frequency (measured
+/// −6%). Without gravity the slower shear would grow too; without the shear nothing would.
+#[test]
+fn quick_kelvin_helmholtz_grows_above_the_threshold_and_oscillates_below() {
+    let dir = scratch("validate_kelvin_helmholtz");
+    let out_dir = dir.join("report");
+    let out = oilsph()
+        .args([
+            "validate",
+            "kelvin_helmholtz",
+            "--quick",
+            "--quiet",
+            "--out",
+        ])
+        .arg(&out_dir)
+        .output()
+        .unwrap();
+    let stdout = String::from_utf8_lossy(&out.stdout);
+    let json: serde_json::Value = serde_json::from_str(
+        &std::fs::read_to_string(out_dir.join("metrics.json"))
+            .unwrap_or_else(|e| panic!("{e}\n{stdout}\n{}", String::from_utf8_lossy(&out.stderr))),
+    )
+    .unwrap();
+    let metrics = json["metrics"].as_array().unwrap();
+    let metric = |name: &str| {
+        metrics
+            .iter()
+            .find(|m| m["name"] == name)
+            .unwrap_or_else(|| panic!("no metric {name}: {json}"))
+    };
+    for name in ["growth_rate", "stable_growth", "stable_frequency"] {
+        assert_eq!(metric(name)["pass"], true, "{}", metric(name));
+    }
+    let n = metric("growth_rate")["value"].as_f64().unwrap();
+    assert!(n > 1.5, "the interface wave grows at n = {n} 1/s");
+    assert_eq!(out.status.code(), Some(0), "{stdout}");
+    assert!(out_dir.join("amplitude.png").is_file());
 }

@@ -25,6 +25,9 @@ pub enum MonitorKind {
     /// Each phase's slick: the share of its mass at the free surface (not covered by
     /// another phase) and the leading and trailing edges.
     Slick,
+    /// The wavelength-λ part of each phase's layer thickness inside a box (`min`, `max`,
+    /// `wavelength`): the amplitude and phase of a growing interface wave.
+    Mode,
 }
 
 impl MonitorKind {
@@ -34,6 +37,7 @@ impl MonitorKind {
             MonitorKind::Line => "line",
             MonitorKind::Zone => "zone",
             MonitorKind::Slick => "slick",
+            MonitorKind::Mode => "mode",
         }
     }
 }
@@ -55,10 +59,13 @@ pub struct MonitorSpec {
     /// Zone: polygon vertices (m).
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub points: Option<Vec<Coords>>,
-    /// Zone: lower corner of a rectangle (m).
+    /// Mode: the wavelength (m); the box's width must hold a whole number of them.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub wavelength: Option<Real>,
+    /// Zone or mode: lower corner of a rectangle (m).
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub min: Option<Coords>,
-    /// Zone: upper corner of a rectangle (m).
+    /// Zone or mode: upper corner of a rectangle (m).
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub max: Option<Coords>,
     /// Slick: the mass fraction left beyond the front (default 0.01).

@@ -106,6 +106,8 @@ pub struct Region {
     pub phase: u8,
     /// Release time (s): until then the region holds the fluid of the regions around it.
     pub release: Option<Real>,
+    /// Initial velocity (m/s).
+    pub velocity: Vector,
 }
 
 /// A wall polyline, resolved.
@@ -948,6 +950,20 @@ fn regions(
                 "give the time at which the region's fluid is released, e.g. release = 8.0",
             )?;
         }
+        if let Some(v) = reg.velocity {
+            check(
+                coords_finite(&v),
+                format!("fluid[{k}].velocity"),
+                format!("must be finite, in m/s, got {v:?}"),
+                "give the initial velocity as [u, v] in m/s, e.g. velocity = [0.5, 0.0]",
+            )?;
+            check(
+                reg.release.is_none_or(|t| t <= 0.0),
+                format!("fluid[{k}].velocity"),
+                "a region released during the run keeps the velocity of the fluid it is released into".to_string(),
+                "remove velocity from the released region (give it to the region it is released into)",
+            )?;
+        }
         let (lo, hi) = shape.bounds();
         if !(inside(lo) && inside(hi)) {
             return Err(CaseError::new(
@@ -961,6 +977,7 @@ fn regions(
             phase,
             // Released at t = 0 is there from the start.
             release: reg.release.filter(|&t| t > 0.0),
+            velocity: reg.velocity.map(vector).unwrap_or(Vector::ZERO),
         });
     }
     Ok(out)

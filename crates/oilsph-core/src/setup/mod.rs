@@ -183,7 +183,7 @@ fn add_fluid(case: &Case, pts: &[(Vector, usize)], particles: &mut Particles) {
         let rho0 = case.params.phases[ph as usize].eos.rho0;
         particles.push(NewParticle {
             pos: *p,
-            vel: Vector::ZERO,
+            vel: case.regions[*k].velocity,
             rho: rho0,
             mass: rho0 * vol,
             phase: ph,

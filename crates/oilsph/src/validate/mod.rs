@@ -19,6 +19,7 @@ pub mod floating_box_piston;
 pub mod heave_decay;
 pub mod hydrostatic;
 pub mod hysing_tc1;
+pub mod kelvin_helmholtz;
 pub mod moored_float;
 pub mod oil_layer;
 mod report;
@@ -252,6 +253,7 @@ pub fn registry() -> Vec<Entry> {
         static_drop::ENTRY,
         still_water::ENTRY,
         oil_layer::ENTRY,
+        kelvin_helmholtz::ENTRY,
         waves::REGULAR,
         waves::CNOIDAL,
         waves::SOLITARY,
