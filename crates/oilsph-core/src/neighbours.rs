@@ -111,7 +111,9 @@ impl CellGrid {
     pub fn new_periodic_x(min: Vector, max: Vector, cell: Real) -> Option<Self> {
         let mut grid = Self::new(min, max, cell);
         let period = max.x - min.x;
-        let n = (period / cell).floor();
+        // A period of exactly three supports counts as three (not 2.999…): a cell narrower
+        // than the support by a rounding error misses only pairs where the kernel is zero.
+        let n = (period / cell * (1.0 + 1e-9)).floor();
         if n.is_nan() || n < 3.0 {
             return None;
         }
@@ -376,6 +378,10 @@ mod tests {
     fn a_period_of_fewer_than_three_cells_is_refused() {
         let (min, max) = (Vector::ZERO, Vector::new(1.0, 1.0));
         assert!(CellGrid::new_periodic_x(min, max, 0.34).is_none());
+        assert_eq!(
+            CellGrid::new_periodic_x(min, Vector::new(0.6, 1.0), 0.2).map(|g| g.dims()[0]),
+            Some(3)
+        );
         let grid = CellGrid::new_periodic_x(min, max, 0.33).unwrap();
         assert_eq!(grid.dims()[0], 3);
         assert_eq!(grid.period_x(), Some(1.0));

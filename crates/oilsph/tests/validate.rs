@@ -7,7 +7,7 @@
 mod common;
 use common::{oilsph, scratch};
 
-const NAMES: [&str; 16] = [
+const NAMES: [&str; 17] = [
     "dam_break",
     "hydrostatic",
     "hysing_tc1",
@@ -16,6 +16,7 @@ const NAMES: [&str; 16] = [
     "still_water",
     "oil_layer",
     "kelvin_helmholtz",
+    "poiseuille",
     "regular_waves_flat",
     "cnoidal_flat",
     "solitary_flat",
@@ -230,6 +231,7 @@ fn quick_kelvin_helmholtz_grows_above_the_threshold_and_oscillates_below() {
         .args([
             "validate",
             "kelvin_helmholtz",
+            "poiseuille",
             "--quick",
             "--quiet",
             "--out",

@@ -466,11 +466,11 @@ fn periodic(
     )?;
     let support = crate::simulation::AnyKernel::new(spec.kernel, h).support();
     check(
-        l >= 3.0 * support,
+        l >= 3.0 * support * (1.0 - 1e-9),
         "domain.periodic",
         format!("the period {l} m holds fewer than three kernel supports ({support} m each)"),
         format!(
-            "make the domain at least {} m long in x, or use a smaller dx",
+            "make the domain at least {:.6} m long in x, or use a smaller dx",
             3.0 * support
         ),
     )?;

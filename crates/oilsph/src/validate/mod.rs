@@ -22,6 +22,7 @@ pub mod hysing_tc1;
 pub mod kelvin_helmholtz;
 pub mod moored_float;
 pub mod oil_layer;
+pub mod poiseuille;
 mod report;
 pub mod rising_plume;
 pub mod static_drop;
@@ -254,6 +255,7 @@ pub fn registry() -> Vec<Entry> {
         still_water::ENTRY,
         oil_layer::ENTRY,
         kelvin_helmholtz::ENTRY,
+        poiseuille::ENTRY,
         waves::REGULAR,
         waves::CNOIDAL,
         waves::SOLITARY,
