@@ -34,27 +34,62 @@ pub struct NeighbourRange {
     pub offset: Vector,
 }
 
-/// The candidate neighbours of one particle: up to [`MAX_RANGES`] ranges.
-#[derive(Clone, Debug)]
+/// The candidate neighbours of one particle: up to [`MAX_RANGES`] ranges, stored compactly
+/// (index bounds and the x offset; the domain is periodic in x only).
+#[derive(Clone, Copy, Debug)]
 pub struct Neighbourhood {
-    ranges: [NeighbourRange; MAX_RANGES],
+    bounds: [(u32, u32); MAX_RANGES],
+    offset_x: [Real; MAX_RANGES],
     len: usize,
 }
 
 impl Neighbourhood {
-    /// The ranges, in order.
-    #[inline]
-    pub fn ranges(&self) -> &[NeighbourRange] {
-        &self.ranges[..self.len]
+    const EMPTY: Self = Self {
+        bounds: [(0, 0); MAX_RANGES],
+        offset_x: [0.0; MAX_RANGES],
+        len: 0,
+    };
+
+    #[inline(always)]
+    fn push(&mut self, start: u32, end: u32, offset_x: Real) {
+        self.bounds[self.len] = (start, end);
+        self.offset_x[self.len] = offset_x;
+        self.len += 1;
+    }
+}
+
+/// The ranges of a [`Neighbourhood`], in order.
+#[derive(Clone, Debug)]
+pub struct NeighbourRanges {
+    of: Neighbourhood,
+    next: usize,
+}
+
+impl Iterator for NeighbourRanges {
+    type Item = NeighbourRange;
+    #[inline(always)]
+    fn next(&mut self) -> Option<NeighbourRange> {
+        if self.next >= self.of.len {
+            return None;
+        }
+        let k = self.next;
+        self.next += 1;
+        let (a, b) = self.of.bounds[k];
+        let mut offset = Vector::ZERO;
+        offset.x = self.of.offset_x[k];
+        Some(NeighbourRange {
+            range: a as usize..b as usize,
+            offset,
+        })
     }
 }
 
 impl IntoIterator for Neighbourhood {
     type Item = NeighbourRange;
-    type IntoIter = std::iter::Take<std::array::IntoIter<NeighbourRange, MAX_RANGES>>;
-    #[inline]
-    fn into_iter(self) -> Self::IntoIter {
-        self.ranges.into_iter().take(self.len)
+    type IntoIter = NeighbourRanges;
+    #[inline(always)]
+    fn into_iter(self) -> NeighbourRanges {
+        NeighbourRanges { of: self, next: 0 }
     }
 }
 
@@ -226,21 +261,14 @@ impl CellGrid {
         // Across a periodic end: the row's other end cell, and the offset of i's image.
         let wrap = self.period_x.and_then(|l| {
             if coords[0] == 0 {
-                Some((last, Vector::X * l))
+                Some((last, l))
             } else if coords[0] == last {
-                Some((0, Vector::X * -l))
+                Some((0, -l))
             } else {
                 None
             }
         });
-        let empty = || NeighbourRange {
-            range: 0..0,
-            offset: Vector::ZERO,
-        };
-        let mut out = Neighbourhood {
-            ranges: std::array::from_fn(|_| empty()),
-            len: 0,
-        };
+        let mut out = Neighbourhood::EMPTY;
         for row in 0..ROWS {
             // Offsets −1, 0, +1 in each of the axes 1..D, encoded in base 3.
             let mut code = row;
@@ -263,19 +291,11 @@ impl CellGrid {
             let a = self.linear(cc);
             cc[0] = x1;
             let b = self.linear(cc);
-            out.ranges[out.len] = NeighbourRange {
-                range: self.cell_start[a] as usize..self.cell_start[b + 1] as usize,
-                offset: Vector::ZERO,
-            };
-            out.len += 1;
-            if let Some((x, offset)) = wrap {
+            out.push(self.cell_start[a], self.cell_start[b + 1], 0.0);
+            if let Some((x, offset_x)) = wrap {
                 cc[0] = x;
                 let k = self.linear(cc);
-                out.ranges[out.len] = NeighbourRange {
-                    range: self.cell_start[k] as usize..self.cell_start[k + 1] as usize,
-                    offset,
-                };
-                out.len += 1;
+                out.push(self.cell_start[k], self.cell_start[k + 1], offset_x);
             }
         }
         out
