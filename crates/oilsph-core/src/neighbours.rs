@@ -7,7 +7,7 @@
 //! 3^(D−1) contiguous index ranges (3 in 2D, 9 in 3D), which is what makes the pair loop
 //! cache-friendly. Candidates still have to be checked against r < 2h.
 //!
-//! **Periodic in x.** With [`CellGrid::periodic_x`] the cells tile the period L exactly
+//! **Periodic in x.** With [`CellGrid::new_periodic_x`] the cells tile the period L exactly
 //! (⌊L/2h⌋ ≥ 3 of them), and the cells at either end of a row see the row's other end: a
 //! row then gives two ranges, the second with the offset ±L e_x that brings particle i's
 //! image next to its candidates (r_ij = r_i + offset − r_j, the minimum image). Positions
