@@ -133,6 +133,26 @@ fn quick_dam_break_passes_and_writes_its_report() {
     assert_eq!(u32::from_be_bytes(png[20..24].try_into().unwrap()), 640);
 }
 
+/// Runs `oilsph validate NAME --quick --quiet` into a fresh folder: the process's output,
+/// the report folder and its `metrics.json`.
+fn quick(name: &str) -> (std::process::Output, std::path::PathBuf, serde_json::Value) {
+    let out_dir = scratch(&format!("validate_{name}")).join("report");
+    let out = oilsph()
+        .args(["validate", name, "--quick", "--quiet", "--out"])
+        .arg(&out_dir)
+        .output()
+        .unwrap();
+    let text = std::fs::read_to_string(out_dir.join("metrics.json")).unwrap_or_else(|e| {
+        panic!(
+            "{e}\n{}\n{}",
+            String::from_utf8_lossy(&out.stdout),
+            String::from_utf8_lossy(&out.stderr)
+        )
+    });
+    let json = serde_json::from_str(&text).unwrap();
+    (out, out_dir, json)
+}
+
 /// A box of relative density 0.5 free in surge, heave and roll, in waves from a
 /// second-order piston (dx = 0.02 m, the first 4 s): its motion follows the measured one
 /// with the quick limits of the validation (RMSE and correlation of each series), which a
@@ -140,25 +160,8 @@ fn quick_dam_break_passes_and_writes_its_report() {
 /// turned (correlation −0.88) do not meet.
 #[test]
 fn quick_floating_box_follows_the_measured_motion() {
-    let dir = scratch("validate_floating_box_piston");
-    let out_dir = dir.join("report");
-    let out = oilsph()
-        .args([
-            "validate",
-            "floating_box_piston",
-            "--quick",
-            "--quiet",
-            "--out",
-        ])
-        .arg(&out_dir)
-        .output()
-        .unwrap();
+    let (out, out_dir, json) = quick("floating_box_piston");
     let stdout = String::from_utf8_lossy(&out.stdout);
-    let json: serde_json::Value = serde_json::from_str(
-        &std::fs::read_to_string(out_dir.join("metrics.json"))
-            .unwrap_or_else(|e| panic!("{e}\n{stdout}\n{}", String::from_utf8_lossy(&out.stderr))),
-    )
-    .unwrap();
     let metrics = json["metrics"].as_array().unwrap();
     let value = |name: &str| {
         let m = metrics
@@ -225,26 +228,8 @@ fn quick_flap_makes_the_measured_waves() {
 /// −6%). Without gravity the slower shear would grow too; without the shear nothing would.
 #[test]
 fn quick_kelvin_helmholtz_grows_above_the_threshold_and_oscillates_below() {
-    let dir = scratch("validate_kelvin_helmholtz");
-    let out_dir = dir.join("report");
-    let out = oilsph()
-        .args([
-            "validate",
-            "kelvin_helmholtz",
-            "poiseuille",
-            "--quick",
-            "--quiet",
-            "--out",
-        ])
-        .arg(&out_dir)
-        .output()
-        .unwrap();
+    let (out, out_dir, json) = quick("kelvin_helmholtz");
     let stdout = String::from_utf8_lossy(&out.stdout);
-    let json: serde_json::Value = serde_json::from_str(
-        &std::fs::read_to_string(out_dir.join("metrics.json"))
-            .unwrap_or_else(|e| panic!("{e}\n{stdout}\n{}", String::from_utf8_lossy(&out.stderr))),
-    )
-    .unwrap();
     let metrics = json["metrics"].as_array().unwrap();
     let metric = |name: &str| {
         metrics

@@ -485,14 +485,7 @@ fn clear_of_the_periodic_ends(
     case: &Case,
     support: Real,
 ) -> Result<(), CaseError> {
-    let (lo, hi) = b.solid.bounds();
-    let (lo, hi) = match &b.motion {
-        Motion::Fixed | Motion::Free(_) => (lo, hi),
-        Motion::Prescribed(m) => {
-            let corners: Vec<Vector> = b.solid.outlines().into_iter().flatten().collect();
-            m.swept_bounds(&corners, case.time.end, 2000)
-        }
-    };
+    let (lo, hi) = swept_bounds(b, case);
     check(
         lo.x - support >= case.domain_min.x && hi.x + support <= case.domain_max.x,
         format!("bodies[{k}]"),
@@ -1215,15 +1208,20 @@ fn overlap(a: &Solid, b: &Solid, dx: Real) -> Option<Vector> {
     inside(a, b).or_else(|| inside(b, a))
 }
 
-fn body_in_domain(k: usize, b: &SolidBody, case: &Case) -> Result<(), CaseError> {
+/// The box a body spans (fixed or free: as built) or sweeps over the run (prescribed).
+fn swept_bounds(b: &SolidBody, case: &Case) -> (Vector, Vector) {
     let (lo, hi) = b.solid.bounds();
-    let (lo, hi) = match &b.motion {
+    match &b.motion {
         Motion::Fixed | Motion::Free(_) => (lo, hi),
         Motion::Prescribed(m) => {
             let corners: Vec<Vector> = b.solid.outlines().into_iter().flatten().collect();
             m.swept_bounds(&corners, case.time.end, 2000)
         }
-    };
+    }
+}
+
+fn body_in_domain(k: usize, b: &SolidBody, case: &Case) -> Result<(), CaseError> {
+    let (lo, hi) = swept_bounds(b, case);
     if !(case.inside_domain(lo) && case.inside_domain(hi)) {
         let how = if b.motion.is_fixed() {
             "spans"
