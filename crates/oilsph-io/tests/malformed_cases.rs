@@ -1401,6 +1401,13 @@ cfl = 1.5
         expect: &["domain.periodic", "fewer than three kernel supports"],
     },
 
+    periodic_gauge_at_the_end: Row {
+        text: PERIODIC,
+        overrides: &["gauges.x=[0.05]"],
+        stage: Stage::Validate,
+        expect: &["gauges.x[0]", "periodic end"],
+    },
+
     periodic_body_at_the_end: Row {
         text: PERIODIC,
         overrides: &["bodies.0.center=[0.15, 0.25]"],

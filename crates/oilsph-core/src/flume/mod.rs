@@ -555,6 +555,18 @@ pub fn gauges(
                 "put the gauges inside the domain",
             ));
         }
+        let support = case.support();
+        if case.period_x.is_some() && (xk - lo.x < support || hi.x - xk < support) {
+            // Its kernel sum does not look across the periodic ends.
+            return Err(CaseError::new(
+                field,
+                format!(
+                    "gauge at x = {xk} m is closer than one kernel support ({support} m) to a periodic end ({} or {} m)",
+                    lo.x, hi.x
+                ),
+                "move the gauge at least one kernel support away from the ends",
+            ));
+        }
         let name = gauge_name(xk);
         // A position repeated to the mm (e.g. in x and on the line) is kept once.
         if !names.contains(&name) {
