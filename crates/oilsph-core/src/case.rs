@@ -166,7 +166,7 @@ pub struct DomainSpec {
     /// Upper corner (m).
     pub max: Coords,
     /// The axes along which the domain is periodic (a particle leaving at one end enters
-    /// at the other); only x today.
+    /// at the other); only x is supported.
     #[serde(default, skip_serializing_if = "Vec::is_empty")]
     pub periodic: Vec<PeriodicAxis>,
 }
