@@ -93,6 +93,15 @@ impl IntoIterator for Neighbourhood {
     }
 }
 
+/// The number of cells, each at least `cell` wide, that tile a period of `period` (m) along
+/// x; `None` below three (a particle would then see one cell twice). A period of exactly
+/// three cells counts as three, not 2.999…: a cell narrower than `cell` by a rounding error
+/// misses only pairs at the support's edge, where the kernel is zero.
+pub fn periodic_cells(period: Real, cell: Real) -> Option<usize> {
+    let n = (period / cell * (1.0 + 1e-9)).floor();
+    (n >= 3.0).then_some(n as usize)
+}
+
 /// A uniform grid of cells with particles sorted by cell.
 #[derive(Clone, Debug)]
 pub struct CellGrid {
@@ -144,15 +153,9 @@ impl CellGrid {
     /// least `cell` wide. `None` when fewer than three cells fit (a particle would then see
     /// one cell twice).
     pub fn new_periodic_x(min: Vector, max: Vector, cell: Real) -> Option<Self> {
-        let mut grid = Self::new(min, max, cell);
         let period = max.x - min.x;
-        // A period of exactly three supports counts as three (not 2.999…): a cell narrower
-        // than the support by a rounding error misses only pairs where the kernel is zero.
-        let n = (period / cell * (1.0 + 1e-9)).floor();
-        if n.is_nan() || n < 3.0 {
-            return None;
-        }
-        let n = n as usize;
+        let n = periodic_cells(period, cell)?;
+        let mut grid = Self::new(min, max, cell);
         grid.inv_cell[0] = n as Real / period;
         grid.dims[0] = n;
         let ncells: usize = grid.dims.iter().product();

@@ -466,7 +466,7 @@ fn periodic(
     )?;
     let support = crate::simulation::AnyKernel::new(spec.kernel, h).support();
     check(
-        l >= 3.0 * support * (1.0 - 1e-9),
+        crate::neighbours::periodic_cells(l, support).is_some(),
         "domain.periodic",
         format!("the period {l} m holds fewer than three kernel supports ({support} m each)"),
         format!(

@@ -179,8 +179,8 @@ pub fn growth_rate(curve: &[(f64, f64)]) -> (f64, f64) {
     )
 }
 
-/// The oscillation frequency fitted to a stable run's `curve` as a₀ |cos ωt| (before the
-/// first zero of the fitted curve matters: the whole run, which should end before it).
+/// The oscillation frequency fitted to a stable run's `curve` as a₀ |cos ωt|, over the
+/// whole curve (the stable run ends at t = 1/ω, before the first zero of cos ωt).
 pub fn frequency(curve: &[(f64, f64)]) -> f64 {
     fit_rate(curve, |x| x.cos().abs().max(1e-6), 20.0)
 }
