@@ -316,10 +316,10 @@ mod tests {
         wall_vel
     }
 
-    /// Under fluid moving at a uniform u the laminar viscosity sees a no-slip Adami wall at
-    /// rest moving at −u (2 v_w − ṽ_f, so that the velocity is zero at the wall line), a
-    /// free-slip wall and the fluid at their own velocities; without a laminar viscosity
-    /// nothing is mirrored.
+    /// Under fluid moving at a uniform u the laminar viscosity sees a no-slip Adami bed
+    /// moving at v_w as 2 v_w − u (so that the velocity at the wall line is v_w), a free-slip
+    /// wall and the fluid at their own velocities; without a laminar viscosity nothing is
+    /// mirrored.
     #[test]
     fn a_no_slip_adami_wall_mirrors_the_fluid_velocity_for_the_laminar_viscosity() {
         let mut prm = params();
@@ -328,9 +328,12 @@ mod tests {
         prm.free_slip = vec![false, true];
         let u = Vector::new(0.3, -0.1);
         let mut p = column_moving(20, 30, &prm, u);
+        let v_w = Vector::new(0.1, 0.0);
         for i in 0..p.len() {
             if p.kind[i] == Kind::Boundary && p.pos[i].x < 0.0 && p.pos[i].y > 0.0 {
                 p.body[i] = 1;
+            } else if p.kind[i] == Kind::Boundary {
+                p.vel[i] = v_w;
             }
         }
         let wall_vel = run(&mut p, &prm, Vector::ZERO);
@@ -345,7 +348,8 @@ mod tests {
                     side += 1;
                 }
                 _ if near => {
-                    assert!((wall_vel[i] + u).length() < 1e-12, "{}", wall_vel[i]);
+                    let want = v_w * 2.0 - u;
+                    assert!((wall_vel[i] - want).length() < 1e-12, "{}", wall_vel[i]);
                     bed += 1;
                 }
                 _ => {}
