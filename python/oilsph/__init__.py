@@ -10,7 +10,10 @@
     d = sim.diagnostics               # pandas DataFrame if pandas is installed, else dict
 
 Runs write the same folder as ``oilsph run`` (snapshots, diagnostics.csv, checkpoint,
-run.json). Studies: :mod:`oilsph.study` (local or on a Ray cluster).
+run.json). Studies: :mod:`oilsph.study` (local or on a Ray cluster). Validations:
+``oilsph.validations()`` lists them, ``oilsph.validate(name, out=None, dx=None,
+quick=False)`` runs one as ``oilsph validate`` does and returns its ``metrics.json`` as a
+dict (``pass``, ``metrics``, ``drift``, ``report``...).
 """
 
 from ._oilsph import (  # noqa: F401
@@ -21,6 +24,8 @@ from ._oilsph import (  # noqa: F401
     StudyError,
     UnstableError,
     __version__,
+    validate,
+    validations,
 )
 from . import _oilsph
 
@@ -33,6 +38,8 @@ __all__ = [
     "StudyError",
     "UnstableError",
     "study",
+    "validate",
+    "validations",
     "__version__",
 ]
 

@@ -242,3 +242,19 @@ def test_ctrl_c_raises_keyboard_interrupt_after_a_checkpoint(tmp_path):
     ref.run()
     assert (tmp_path / "int" / "diagnostics.csv").read_bytes() == (
         tmp_path / "straight" / "diagnostics.csv").read_bytes()
+
+
+def test_a_validation_runs_from_python_as_the_cli_runs_it(tmp_path):
+    names = [n for n, _ in oilsph.validations()]
+    assert "poiseuille" in names and "dam_break" in names
+    r = oilsph.validate("poiseuille", out=tmp_path / "py", quick=True)
+    assert r["name"] == "poiseuille" and r["pass"] is True
+    assert r["compared_with_expected"] is True and r["drift"] == []
+    assert Path(r["report"]).read_text().startswith("# Validation `poiseuille`: PASS")
+    subprocess.run([cli(), "validate", "poiseuille", "--quick", "--quiet", "--out",
+                    str(tmp_path / "cli")], check=True, stdout=subprocess.DEVNULL)
+    import json
+    c = json.loads((tmp_path / "cli" / "metrics.json").read_text())
+    assert [m["value"] for m in c["metrics"]] == [m["value"] for m in r["metrics"]]
+    with pytest.raises(oilsph.OilsphError, match="known validations: dam_break"):
+        oilsph.validate("no_such_validation")

@@ -4,10 +4,10 @@
 //! in `python/oilsph`): cases loaded and changed key by key, `oilsph check`'s report as a
 //! dict, simulations stepped or run with the GIL released, numpy views of the particle
 //! fields without copying, the tables as arrays, and the study commands with a variant at a
-//! time for executors such as Ray.
+//! time for executors such as Ray, and the validations (`oilsph validate`).
 //!
 //! Everything runs through the same libraries as the command-line program
-//! (`oilsph-io`'s case files, `oilsph-run`'s run loop and studies), so that a Python run
+//! (`oilsph-io`'s case files, `oilsph-run`'s run loop and studies, `oilsph-validate`), so that a Python run
 //! writes the same files, bit for bit, as `oilsph run`. This module installs no signal
 //! handler: Ctrl-C reaches Python, which raises `KeyboardInterrupt` once the run has written
 //! a checkpoint.
@@ -852,6 +852,69 @@ fn study_report(py: Python<'_>, dir: PathBuf, pictures: bool) -> PyResult<PathBu
         .map_err(|e| to_py(py, e))
 }
 
+/// The validations: (name, summary) of each, in the order `oilsph validate --list` shows.
+#[pyfunction]
+fn validations() -> Vec<(String, String)> {
+    oilsph_validate::registry()
+        .iter()
+        .map(|e| (e.name.to_string(), e.summary.to_string()))
+        .collect()
+}
+
+/// Runs the validation `name` as `oilsph validate` does, into `out` (default
+/// `out/validate/<name>`), with the GIL released; returns the `metrics.json` it wrote as a
+/// dict, with `report` (the path of `report.md`) added. Ctrl-C stops the running case
+/// with a checkpoint and raises `KeyboardInterrupt`; bad input raises `OilsphError`.
+#[pyfunction]
+#[pyo3(signature = (name, out = None, dx = None, quick = false))]
+fn validate(
+    py: Python<'_>,
+    name: String,
+    out: Option<PathBuf>,
+    dx: Option<f64>,
+    quick: bool,
+) -> PyResult<Py<PyAny>> {
+    let Some(entry) = oilsph_validate::find(&name) else {
+        return Err(with_attrs(
+            py,
+            OilsphError::new_err(format!(
+                "unknown validation `{name}`; known validations: {}",
+                oilsph_validate::known_names()
+            )),
+            &[("fix", Some("see oilsph.validations()".to_string()))],
+        ));
+    };
+    if let Some(dx) = dx {
+        if !(dx > 0.0 && dx.is_finite()) {
+            return Err(OilsphError::new_err(format!(
+                "dx must be a positive number of metres, got {dx}"
+            )));
+        }
+    }
+    let dir = out.unwrap_or_else(|| PathBuf::from("out/validate").join(entry.name));
+    std::fs::create_dir_all(&dir)
+        .map_err(|e| OilsphError::new_err(format!("{}: {e}", dir.display())))?;
+    watched(
+        py,
+        Duration::from_secs(3600),
+        || {},
+        |flag| {
+            let mut ctx = oilsph_validate::Context::quiet(&dir, dx, quick);
+            ctx.interrupt = Some(flag);
+            oilsph_validate::run_entry(&entry, &ctx)
+        },
+    )?
+    .map_err(|e| OilsphError::new_err(format!("validation {name}: {e}")))?;
+    let report = dir.join("report.md");
+    let json_path = dir.join("metrics.json");
+    let text = std::fs::read_to_string(&json_path)
+        .map_err(|e| OilsphError::new_err(format!("{}: {e}", json_path.display())))?;
+    let doc = from_json(py, &text)?;
+    doc.bind(py)
+        .set_item("report", report.display().to_string())?;
+    Ok(doc)
+}
+
 /// The native part of the `oilsph` package.
 #[pymodule]
 fn _oilsph(m: &Bound<'_, PyModule>) -> PyResult<()> {
@@ -871,5 +934,7 @@ fn _oilsph(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(study_run_variant, m)?)?;
     m.add_function(wrap_pyfunction!(study_states, m)?)?;
     m.add_function(wrap_pyfunction!(study_report, m)?)?;
+    m.add_function(wrap_pyfunction!(validations, m)?)?;
+    m.add_function(wrap_pyfunction!(validate, m)?)?;
     Ok(())
 }

@@ -10,8 +10,7 @@ mod cli;
 mod render;
 pub mod run_case;
 mod study;
-pub mod validate;
-pub mod wave_checks;
+mod validate;
 
 use clap::Parser;
 pub use cli::{CaseArgs, Cli, Command};
@@ -65,14 +64,7 @@ where
         Command::Bench(a) => bench::run(&a),
         Command::Render(a) => render::run(&a),
         Command::Study(c) => study::run(&c, threads),
-        Command::Validate(a) => validate::command(&validate::Options {
-            name: a.name,
-            list: a.list,
-            out: a.out,
-            dx: a.dx,
-            quick: a.quick,
-            quiet: a.quiet,
-        }),
+        Command::Validate(a) => validate::run(&a),
     })
 }
 

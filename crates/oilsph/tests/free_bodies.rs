@@ -13,10 +13,10 @@
 //!   a line is a warning.
 
 mod common;
-use oilsph::validate::moored_float::static_offset;
 use oilsph_core::bodies::Motion;
 use oilsph_core::Simulation;
 use oilsph_io::case_file;
+use oilsph_validate::validations::moored_float::static_offset;
 use std::path::Path;
 
 const RHO: f64 = 1000.0;

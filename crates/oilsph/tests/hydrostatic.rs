@@ -307,6 +307,7 @@ fn issue_16_still_water_stays_hydrostatic_with_the_default_shepard_filter() {
         &std::fs::read_to_string(dir.join("metrics.json")).expect("metrics.json written"),
     )
     .unwrap();
+    common::assert_no_drift(&json, &stdout);
     let metrics = json["metrics"].as_array().unwrap();
     for name in [
         "dynamic_gradient",

@@ -7,10 +7,10 @@
 //! run 15–17% too fast.
 
 mod common;
-use oilsph::validate::poiseuille::{channel, TOLERANCE};
 use oilsph_core::particles::Kind;
 use oilsph_io::case_file;
 use oilsph_io::state::ParticleState;
+use oilsph_validate::validations::poiseuille::{channel, TOLERANCE};
 
 #[test]
 fn poiseuille_flow_through_the_periodic_ends_follows_the_series_solution() {

@@ -98,6 +98,7 @@ fn quick_dam_break_passes_and_writes_its_report() {
     let json: serde_json::Value =
         serde_json::from_str(&std::fs::read_to_string(out_dir.join("metrics.json")).unwrap())
             .unwrap();
+    common::assert_no_drift(&json, &stdout);
     assert_eq!(json["name"], "dam_break");
     assert_eq!(json["dx"], 0.04);
     assert_eq!(json["pass"], true);
@@ -150,6 +151,7 @@ fn quick(name: &str) -> (std::process::Output, std::path::PathBuf, serde_json::V
         )
     });
     let json = serde_json::from_str(&text).unwrap();
+    common::assert_no_drift(&json, &String::from_utf8_lossy(&out.stdout));
     (out, out_dir, json)
 }
 
@@ -209,6 +211,7 @@ fn quick_flap_makes_the_measured_waves() {
             .unwrap_or_else(|e| panic!("{e}\n{stdout}\n{}", String::from_utf8_lossy(&out.stderr))),
     )
     .unwrap();
+    common::assert_no_drift(&json, &stdout);
     let metrics = json["metrics"].as_array().unwrap();
     for name in ["wave_probe_1_m_rmse", "wave_probe_1_m_correlation"] {
         let m = metrics

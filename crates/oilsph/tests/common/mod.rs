@@ -36,3 +36,20 @@ pub fn scratch(name: &str) -> PathBuf {
 pub fn oilsph() -> std::process::Command {
     std::process::Command::new(env!("CARGO_BIN_EXE_oilsph"))
 }
+
+/// Fails unless the `metrics.json` of a default quick validation (`json`) was compared with
+/// the expected quick metrics and nothing moved; `output` is shown on failure.
+#[allow(dead_code)]
+pub fn assert_no_drift(json: &serde_json::Value, output: &str) {
+    assert_eq!(
+        json["compared_with_expected"], true,
+        "not compared with the expected quick metrics (crates/oilsph-validate/expected/quick/)\n{output}"
+    );
+    let drift = json["drift"].as_array().expect("a drift list");
+    assert!(
+        drift.is_empty(),
+        "the quick metrics of `{}` moved from crates/oilsph-validate/expected/quick/: {}\n{output}",
+        json["name"].as_str().unwrap_or("?"),
+        serde_json::to_string_pretty(drift).unwrap_or_default()
+    );
+}

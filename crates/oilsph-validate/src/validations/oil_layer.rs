@@ -10,12 +10,12 @@
 //! Needs the diagnostics columns `t`, `kinetic_energy`, `water_mass`, `oil_mass`,
 //! `water_ymax`, `oil_ymin`.
 
-use super::{
+use crate::diagnostics_of;
+use crate::report::fmt_num;
+use crate::{
     final_state, gravity, phase_index, region, run_shipped, Context, Entry, Metric, Outcome,
     PlotSpec, Series, Table,
 };
-use crate::validate::diagnostics_of;
-use crate::validate::report::fmt_num;
 use anyhow::Context as _;
 use oilsph_core::case::ShapeKind;
 use oilsph_io::state::ParticleState;

@@ -8,12 +8,12 @@
 //! at mid-depth, near the bed and over the whole profile; the kinetic energy of the start-up
 //! collapse must decay and no particle may leave the tank.
 
-use super::stats;
-use super::{
+use crate::diagnostics_of;
+use crate::stats;
+use crate::{
     case_dx, gravity, non_empty, phase_rho0, region, run_shipped, snapshot_states, Context, Entry,
     Metric, Outcome, PlotSpec, Series,
 };
-use crate::validate::diagnostics_of;
 use anyhow::Context as _;
 use oilsph_core::case::ShapeKind;
 use oilsph_io::state::ParticleState;

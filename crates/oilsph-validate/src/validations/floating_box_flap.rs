@@ -30,11 +30,11 @@
 //! 0.02 m), which the probes' bias shows.
 
 use super::floating_box_piston::{best_lag, MAX_LAG};
-use super::{
+use crate::report::fmt_num;
+use crate::{
     reference, reference_header, run_shipped, stats, Context, Entry, Metric, Outcome, PlotSpec,
     Series,
 };
-use crate::validate::report::fmt_num;
 use anyhow::{anyhow, Context as _};
 use oilsph_io::table::{parse_records, Records};
 
@@ -178,7 +178,7 @@ fn run(ctx: &Context) -> anyhow::Result<Outcome> {
             Source::Body(c) => from_start(
                 &run.diagnostics
                     .curve("t", &format!("{BODY}_{c}"))
-                    .with_context(|| super::diagnostics_of(&run))?,
+                    .with_context(|| crate::diagnostics_of(&run))?,
             )?,
         };
         let data = measured(&records, limit.name)?;

@@ -28,11 +28,11 @@
 //! record against the measured one, and the lag: the time by which our heave is late
 //! (the shift in ±0.3 s that minimises its RMSE) with the three RMSEs at that shift.
 
-use super::{
+use crate::report::fmt_num;
+use crate::{
     reference, reference_header, run_shipped, stats, Context, Entry, Metric, Outcome, PlotSpec,
     Series,
 };
-use crate::validate::report::fmt_num;
 use anyhow::{anyhow, Context as _};
 use oilsph_io::table::parse_table;
 
@@ -167,7 +167,7 @@ fn run(ctx: &Context) -> anyhow::Result<Outcome> {
     let diag = &run.diagnostics;
     let col = |c: &str| {
         diag.curve("t", &format!("{BODY}_{c}"))
-            .with_context(|| super::diagnostics_of(&run))
+            .with_context(|| crate::diagnostics_of(&run))
     };
     let ours = motions(&col("x")?, &col("y")?, &col("theta")?)?;
     let t_end = ours[0].last().map_or(0.0, |p| p.0);

@@ -1,11 +1,11 @@
 //! The wave-flume validations: each runs a shipped wave case, reads its `gauges.csv` and
-//! judges it with the case's metrics in [`crate::wave_checks`] (regular waves against linear
+//! judges it with the case's metrics in [`crate::wave_metrics`] (regular waves against linear
 //! theory, cnoidal waves against first-order cnoidal theory, a solitary wave against its
 //! speed √(g(d + H)) and height, the Ting & Kirby (1994) spilling breaker against its break
 //! point and depth). `--quick` halves the resolution (dx × 2).
 
-use super::{input_error, run_shipped, Context, Entry, Metric, Outcome, PlotSpec, Series};
-use crate::wave_checks::{self, WaveReport};
+use crate::wave_metrics;
+use crate::{input_error, run_shipped, Context, Entry, Outcome};
 use anyhow::Context as _;
 
 /// Regular waves on a flat bed.
@@ -37,58 +37,29 @@ pub const TING_KIRBY: Entry = Entry {
     run: |ctx| run(ctx, "ting_kirby_spilling"),
 };
 
-/// Converts a wave report into metrics and plots.
-pub fn outcome(report: &WaveReport) -> (Vec<Metric>, Vec<(String, PlotSpec)>) {
-    let metrics = report.checks.clone();
-    let plots = report
-        .plots
-        .iter()
-        .enumerate()
-        .map(|(k, (title, xl, yl, curves))| {
-            let series = curves
-                .iter()
-                .map(|(label, pts)| {
-                    if label.to_lowercase().contains("theory")
-                        || label.to_lowercase().contains("ting")
-                    {
-                        Series::markers(label, pts.clone())
-                    } else {
-                        Series::line(label, pts.clone())
-                    }
-                })
-                .collect();
-            (
-                format!("waves_{k}"),
-                PlotSpec {
-                    title: title.clone(),
-                    x_label: xl.clone(),
-                    y_label: yl.clone(),
-                    series,
-                },
-            )
-        })
-        .collect();
-    (metrics, plots)
-}
-
 fn run(ctx: &Context, stem: &str) -> anyhow::Result<Outcome> {
-    let check = wave_checks::for_case(stem)
+    let check = wave_metrics::for_case(stem)
         .ok_or_else(|| input_error(format!("{stem} has no wave metrics")))?;
     let mut overrides = Vec::new();
     if ctx.quick && ctx.dx.is_none() {
-        let dx = super::case_dx(stem)?;
+        let dx = crate::case_dx(stem)?;
         overrides.push(format!("resolution.dx={:?}", 2.0 * dx));
     }
     let run = run_shipped(ctx, stem, &overrides, "run")?;
     let path = run.out_dir.join("gauges.csv");
     let table = oilsph_io::gauges::read(&path).with_context(|| format!("{}", path.display()))?;
     let report = check(&run.case.spec, &table);
-    let (metrics, plots) = outcome(&report);
+    let plots = report
+        .plots
+        .into_iter()
+        .enumerate()
+        .map(|(k, spec)| (format!("waves_{k}"), spec))
+        .collect();
     Ok(Outcome {
-        metrics,
+        metrics: report.checks,
         plots,
         notes: vec![format!(
-            "Gauges from `{}`; the metrics and their analysis windows are documented in `crates/oilsph/src/wave_checks.rs` and `docs/validation.md`.",
+            "Gauges from `{}`; the metrics and their analysis windows are documented in `crates/oilsph-validate/src/wave_metrics.rs` and `docs/validation.md`.",
             path.display()
         )],
         runs: vec![run.info],

@@ -21,10 +21,10 @@
 //! Reported: the damped period, ζ, the fit's residual, the added mass the period implies
 //! and the overshoot.
 
-use super::{
+use crate::report::fmt_num;
+use crate::{
     gravity, run_shipped, Context, Entry, Metric, Outcome, PlotSpec, Series, ShippedRun, Table,
 };
-use crate::validate::report::fmt_num;
 use anyhow::{anyhow, Context as _};
 use oilsph_core::particles::Kind;
 use oilsph_io::output::read_checkpoint;
@@ -312,7 +312,7 @@ fn run(ctx: &Context) -> anyhow::Result<Outcome> {
     let diag: &Table = &run.diagnostics;
     let record = diag
         .curve("t", &format!("{BODY}_y"))
-        .with_context(|| super::diagnostics_of(&run))?;
+        .with_context(|| crate::diagnostics_of(&run))?;
     let key = oilsph_run::checkpoint_key(&run.case.spec)?;
     let cp = read_checkpoint(&run.out_dir, &key)?;
     let p = &cp.particles;

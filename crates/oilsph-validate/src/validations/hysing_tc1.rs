@@ -11,13 +11,13 @@
 //!
 //! Needs the diagnostics columns `t`, `bubble_yc`, `bubble_v` and `bubble_circularity`.
 
-use super::stats::{self, Curve};
-use super::{
+use crate::diagnostics_of;
+use crate::report::fmt_num;
+use crate::stats::{self, Curve};
+use crate::{
     case_dx, parse_records, parse_table, reference, run_shipped, Context, Entry, Metric, Outcome,
     PlotSpec, RunInfo, Series, Table, Unstable,
 };
-use crate::validate::diagnostics_of;
-use crate::validate::report::fmt_num;
 use anyhow::Context as _;
 
 /// The registry entry.

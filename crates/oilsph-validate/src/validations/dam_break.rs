@@ -7,12 +7,12 @@
 //! T = t √(2g/a), compared at every snapshot (T > 0, inside the reference's range) with the
 //! experiment interpolated linearly: the largest relative error must stay below 20%.
 
-use super::stats::{self, Curve};
-use super::{
+use crate::diagnostics_of;
+use crate::stats::{self, Curve};
+use crate::{
     gravity, non_empty, parse_table, reference, reference_header, region, run_shipped,
     snapshot_states, Context, Entry, Metric, Outcome, PlotSpec, Series,
 };
-use crate::validate::diagnostics_of;
 use anyhow::Context as _;
 use oilsph_core::case::ShapeKind;
 use oilsph_io::state::ParticleState;

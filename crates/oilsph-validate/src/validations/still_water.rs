@@ -13,7 +13,7 @@
 //! dx = 0.05 m to 20 s, the same tolerances.
 
 use super::hydrostatic::{outside, Tank};
-use super::{
+use crate::{
     non_empty, run_shipped, snapshot_states, Context, Entry, Metric, Outcome, PlotSpec, Series,
 };
 use oilsph_core::waves::analysis::linear_fit;
@@ -77,7 +77,7 @@ struct ModelResult {
     gradient: Vec<(f64, f64)>,
     bed: Vec<(f64, f64)>,
     metrics: Vec<Metric>,
-    info: super::RunInfo,
+    info: crate::RunInfo,
 }
 
 fn mean(v: &[(f64, f64)], from: f64) -> f64 {

@@ -18,7 +18,7 @@
 //! surf zone; solitary wave, speed within 3 % of √(g(d + H)), height kept within 10 % over
 //! ten depths.
 
-use crate::validate::Metric;
+use crate::metric::Metric;
 use oilsph_core::case::{CaseSpec, WaveKind};
 use oilsph_core::flume::{bed_elevation, GaugeTable};
 use oilsph_core::waves::analysis::{
@@ -28,6 +28,7 @@ use oilsph_core::waves::analysis::{
 use oilsph_core::waves::{
     stokes_second_harmonic, CnoidalWave, LinearWave, SolitaryPaddle, StreamFunctionWave,
 };
+use oilsph_io::plot::{PlotSpec, Series};
 
 /// The metric name for a check called `name` in words: spaces become underscores.
 fn metric_name(name: &str) -> String {
@@ -59,18 +60,23 @@ fn one_sided(name: &str, what: &str, value: f64, bound: f64, above: bool) -> Met
     }
 }
 
-/// A curve: its label and (x, y) points.
-pub type Curve = (String, Vec<(f64, f64)>);
-/// A plot: title, x label, y label and curves.
-pub type Plot = (String, String, String, Vec<Curve>);
+/// A plot: title, axis labels and series, in the plot model of every validation.
+fn spec(title: String, x_label: String, y_label: String, series: Vec<Series>) -> PlotSpec {
+    PlotSpec {
+        title,
+        x_label,
+        y_label,
+        series,
+    }
+}
 
 /// The checks and plots of one case.
 #[derive(Clone, Debug, Default, PartialEq)]
 pub struct WaveReport {
     /// The checks.
     pub checks: Vec<Metric>,
-    /// The plots.
-    pub plots: Vec<Plot>,
+    /// The plots, in the order the report shows them.
+    pub plots: Vec<PlotSpec>,
 }
 
 /// The signature of every case's metrics.
@@ -263,7 +269,7 @@ pub fn regular_waves(case: &CaseSpec, table: &GaugeTable) -> WaveReport {
     let mut curves = Vec::new();
     for r in [2.0, 3.0, 4.0] {
         if let Some(k) = table.find(f.x_paddle + r * l, 0.05 * l) {
-            curves.push((
+            curves.push(Series::line(
                 format!("x = {:.3} m ({r} L)", table.x[k]),
                 series(table, k, 0.0, end),
             ));
@@ -294,13 +300,13 @@ fn envelope(table: &GaugeTable, t_from: &dyn Fn(f64) -> f64, end: f64) -> Vec<(f
 fn push_flat_flume_plots(
     report: &mut WaveReport,
     what: &str,
-    curves: Vec<Curve>,
+    curves: Vec<Series>,
     table: &GaugeTable,
     t_from: &dyn Fn(f64) -> f64,
     end: f64,
     reference: (&str, f64),
 ) {
-    report.plots.push((
+    report.plots.push(spec(
         format!("{what}: surface elevation"),
         "t (s)".into(),
         "eta (m)".into(),
@@ -321,16 +327,16 @@ fn envelope_plot(
     end: f64,
     title: &str,
     reference: Option<(&str, f64)>,
-) -> Plot {
+) -> PlotSpec {
     let env = envelope(table, t_from, end);
-    let mut curves = vec![(
-        "SPH, mean height".to_string(),
+    let mut curves = vec![Series::line(
+        "SPH, mean height",
         env.iter().map(|(x, s)| (*x, s.height)).collect::<Vec<_>>(),
     )];
     if let (Some((label, h)), Some(first), Some(last)) = (reference, env.first(), env.last()) {
-        curves.push((label.to_string(), vec![(first.0, h), (last.0, h)]));
+        curves.push(Series::markers(label, vec![(first.0, h), (last.0, h)]));
     }
-    (title.into(), "x (m)".into(), "H (m)".into(), curves)
+    spec(title.into(), "x (m)".into(), "H (m)".into(), curves)
 }
 
 /// Pushes the incident first-harmonic height (named `incident`) and the reflection
@@ -441,7 +447,7 @@ pub fn cnoidal_waves(case: &CaseSpec, table: &GaugeTable) -> WaveReport {
             .enumerate()
             .map(|(k, &e)| ((k as f64 + 0.5) / bins as f64, e))
             .collect::<Vec<_>>();
-        (label.to_string(), points)
+        Series::markers(label, points)
     };
     let theory = binned(&|x, s| wave.elevation(x, s));
     let mut report = WaveReport::default();
@@ -525,7 +531,7 @@ pub fn cnoidal_waves(case: &CaseSpec, table: &GaugeTable) -> WaveReport {
                 "m",
             ));
         }
-        profiles.push((format!("SPH at x = {x:.3} m"), shifted));
+        profiles.push(Series::line(format!("SPH at x = {x:.3} m"), shifted));
     }
     // The first harmonic split into the wave from the paddle and one travelling back
     // (information, as for regular waves: a reflecting damping zone shows as heights
@@ -558,7 +564,7 @@ pub fn cnoidal_waves(case: &CaseSpec, table: &GaugeTable) -> WaveReport {
         (t0, end),
         &theory,
     );
-    report.plots.push((
+    report.plots.push(spec(
         "Cnoidal waves: profile over one period".into(),
         "t/T".into(),
         "eta (m)".into(),
@@ -567,7 +573,7 @@ pub fn cnoidal_waves(case: &CaseSpec, table: &GaugeTable) -> WaveReport {
     let curves = idx
         .iter()
         .map(|&k| {
-            (
+            Series::line(
                 format!("x = {:.3} m", table.x[k]),
                 series(table, k, 0.0, end),
             )
@@ -686,31 +692,28 @@ pub fn ting_kirby(case: &CaseSpec, table: &GaugeTable) -> WaveReport {
             false,
         ));
     }
-    report.plots.push((
+    report.plots.push(spec(
         "Ting & Kirby spilling breaker: wave height and mean level".into(),
         "x (m)".into(),
         "H, mean eta (m)".into(),
         vec![
-            (
-                "SPH, mean height".into(),
+            Series::line(
+                "SPH, mean height",
                 env.iter().map(|(x, s)| (*x, s.height)).collect(),
             ),
-            (
-                "SPH, mean level".into(),
+            Series::line(
+                "SPH, mean level",
                 env.iter().map(|(x, s)| (*x, s.mean_level)).collect(),
             ),
-            (
-                "Ting & Kirby break point".into(),
-                vec![(X_B, 0.0), (X_B, hb)],
-            ),
+            Series::markers("Ting & Kirby break point", vec![(X_B, 0.0), (X_B, hb)]),
         ],
     ));
-    report.plots.push((
+    report.plots.push(spec(
         "Ting & Kirby: still-water depth".into(),
         "x (m)".into(),
         "h (m)".into(),
-        vec![(
-            "bed".into(),
+        vec![Series::line(
+            "bed",
             env.iter().map(|(x, _)| (*x, depth(*x))).collect(),
         )],
     ));
@@ -718,13 +721,13 @@ pub fn ting_kirby(case: &CaseSpec, table: &GaugeTable) -> WaveReport {
         .iter()
         .filter_map(|&x| table.find(x, 0.01))
         .map(|k| {
-            (
+            Series::line(
                 format!("x = {:.3} m", table.x[k]),
                 series(table, k, end - 4.0 * f.period, end),
             )
         })
         .collect();
-    report.plots.push((
+    report.plots.push(spec(
         "Ting & Kirby: surface elevation at the paper's gauges".into(),
         "t (s)".into(),
         "eta (m)".into(),
@@ -830,13 +833,13 @@ pub fn solitary_wave(case: &CaseSpec, table: &GaugeTable) -> WaveReport {
         "m",
     ));
     let end = t_end(table);
-    report.plots.push((
+    report.plots.push(spec(
         "Solitary wave: surface elevation".into(),
         "t (s)".into(),
         "eta (m)".into(),
         used.iter()
             .map(|&k| {
-                (
+                Series::line(
                     format!("x = {:.3} m", table.x[k]),
                     series(table, k, 0.0, end),
                 )
@@ -844,32 +847,29 @@ pub fn solitary_wave(case: &CaseSpec, table: &GaugeTable) -> WaveReport {
             .collect(),
     ));
     let t_theory: Vec<(f64, f64)> = xs.iter().map(|&x| (x, ts[0] + (x - x1) / c)).collect();
-    report.plots.push((
+    report.plots.push(spec(
         "Solitary wave: crest arrival".into(),
         "x (m)".into(),
         "t (s)".into(),
         vec![
-            (
-                "SPH".into(),
-                xs.iter().copied().zip(ts.iter().copied()).collect(),
-            ),
-            ("sqrt(g (d + H))".into(), t_theory),
+            Series::line("SPH", xs.iter().copied().zip(ts.iter().copied()).collect()),
+            Series::line("sqrt(g (d + H))", t_theory),
         ],
     ));
-    report.plots.push((
+    report.plots.push(spec(
         "Solitary wave: crest height".into(),
         "x (m)".into(),
         "eta_max (m)".into(),
         vec![
-            (
-                "SPH".into(),
+            Series::line(
+                "SPH",
                 xs.iter()
                     .copied()
                     .zip(arrivals.iter().map(|a| a.1))
                     .collect(),
             ),
-            (
-                "target H".into(),
+            Series::line(
+                "target H",
                 vec![(xs[0], f.height), (xs[xs.len() - 1], f.height)],
             ),
         ],

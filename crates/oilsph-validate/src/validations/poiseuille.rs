@@ -12,11 +12,11 @@
 //! y from the bed, ν = μ/ρ0. Pass: the largest row error within [`TOLERANCE`] of
 //! u_max = F H²/(8ν) at both times.
 
-use super::{
+use crate::report::fmt_num;
+use crate::{
     final_state, non_empty, run_shipped, snapshot_states, Context, Entry, Metric, Outcome,
     PlotSpec, Series,
 };
-use crate::validate::report::fmt_num;
 use anyhow::anyhow;
 use oilsph_io::state::ParticleState;
 

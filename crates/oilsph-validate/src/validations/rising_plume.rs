@@ -23,13 +23,13 @@
 //!
 //! Needs the diagnostics columns `t`, `oil_ymax`, `oil_xc` and the snapshots.
 
-use super::stats::{self, Curve};
-use super::{
+use crate::diagnostics_of;
+use crate::report::fmt_num;
+use crate::stats::{self, Curve};
+use crate::{
     gravity, phase_rho0, region, run_shipped, Context, Entry, Metric, Outcome, PlotSpec, Series,
     Table,
 };
-use crate::validate::diagnostics_of;
-use crate::validate::report::fmt_num;
 use anyhow::Context as _;
 use oilsph_core::case::ShapeKind;
 use oilsph_io::case_file::LoadedCase;
@@ -316,9 +316,9 @@ pub fn metrics(e: &Evaluation, p: &Plume, r_c: f64) -> Vec<Metric> {
 }
 
 /// The fitted cap radius of every snapshot in the steady window: (t, R_c).
-fn cap_radii(run: &super::ShippedRun, p: &Plume, dx: f64) -> anyhow::Result<Vec<(f64, f64)>> {
-    let oil = super::phase_index(&run.case, "oil")? as u8;
-    let states = super::snapshot_states(run, STEADY.0, STEADY.1.min(p.window_end()))?;
+fn cap_radii(run: &crate::ShippedRun, p: &Plume, dx: f64) -> anyhow::Result<Vec<(f64, f64)>> {
+    let oil = crate::phase_index(&run.case, "oil")? as u8;
+    let states = crate::snapshot_states(run, STEADY.0, STEADY.1.min(p.window_end()))?;
     Ok(states
         .iter()
         .filter_map(|s| {
@@ -336,7 +336,7 @@ fn run(ctx: &Context) -> anyhow::Result<Outcome> {
     let p = Plume::from_case(&run.case)?;
     let dx = run.case.spec.resolution.dx;
     let e = evaluate(&run.diagnostics, &p, dx).with_context(|| diagnostics_of(&run))?;
-    let radii = super::non_empty(
+    let radii = crate::non_empty(
         cap_radii(&run, &p, dx)?,
         "snapshots with a fitted cap in the steady window",
     )?;

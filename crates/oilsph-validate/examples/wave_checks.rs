@@ -2,14 +2,14 @@
 //! writes them, with the curves to plot, to `wave_checks.json` in the output folder:
 //!
 //! ```sh
-//! cargo run --release --example wave_checks -- cases/regular_waves_flat.toml [OUT_DIR] [--set KEY=VALUE ...]
+//! cargo run --release -p oilsph-validate --example wave_checks -- cases/regular_waves_flat.toml [OUT_DIR] [--set KEY=VALUE ...]
 //! ```
 //!
 //! OUT_DIR defaults to `out/<case name>`; give the same `--set` overrides as the run.
 //! Exit code 0 when every check passes, 1 when one fails, 2 on bad input.
 
-use oilsph::wave_checks;
 use oilsph_io::case_file;
+use oilsph_validate::wave_metrics;
 use serde_json::json;
 use std::path::PathBuf;
 
@@ -46,7 +46,7 @@ fn run() -> i32 {
         .get(1)
         .map(PathBuf::from)
         .unwrap_or_else(|| PathBuf::from("out").join(&case.name));
-    let Some(check) = wave_checks::for_case(&case.name) else {
+    let Some(check) = wave_metrics::for_case(&case.name) else {
         eprintln!("error: {} is not one of the wave cases", case.name);
         return 2;
     };
@@ -85,9 +85,9 @@ fn run() -> i32 {
             "name": c.name, "description": c.description, "value": c.value,
             "reference": c.reference, "tolerance": c.tolerance, "unit": c.unit, "pass": c.pass,
         })).collect::<Vec<_>>(),
-        "plots": report.plots.iter().map(|(title, xl, yl, curves)| json!({
-            "title": title, "x_label": xl, "y_label": yl,
-            "curves": curves.iter().map(|(label, pts)| json!({"label": label, "points": pts})).collect::<Vec<_>>(),
+        "plots": report.plots.iter().map(|p| json!({
+            "title": p.title, "x_label": p.x_label, "y_label": p.y_label,
+            "curves": p.series.iter().map(|c| json!({"label": c.label, "points": c.points})).collect::<Vec<_>>(),
         })).collect::<Vec<_>>(),
     });
     let path = out.join("wave_checks.json");

@@ -9,11 +9,11 @@
 //! below 10% of the capillary velocity scale √(σ / (ρ_w R)).
 //! (The issue asks only to report the spurious currents; the 10% bound is a sanity limit.)
 
-use super::{
+use crate::report::fmt_num;
+use crate::{
     final_state, input_error, phase_index, phase_rho0, region, run_shipped, Context, Entry, Metric,
     Outcome, PlotSpec, Series,
 };
-use crate::validate::report::fmt_num;
 use oilsph_core::case::ShapeKind;
 use oilsph_io::state::ParticleState;
 

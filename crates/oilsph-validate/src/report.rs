@@ -1,6 +1,9 @@
-//! Writes the outcome of a validation: the PNG plots, `report.md` and `metrics.json`.
+//! Writes the outcome of a validation: the PNG plots, `report.md` and `metrics.json` (and,
+//! for a default quick run, `expected_quick.toml`: its own `expected/quick/NAME.toml`).
 
-use super::{write_plot, Check, Context, Entry, Metric, Outcome};
+use crate::expected::{self, Drift};
+use crate::metric::Check;
+use crate::{write_plot, Context, Entry, Metric, Outcome};
 use oilsph_io::atomic::write_atomic;
 use serde_json::json;
 use std::fmt::Write as _;
@@ -61,10 +64,12 @@ fn command_line(entry: &Entry, ctx: &Context) -> String {
 }
 
 /// Writes the plots, `report.md` and `metrics.json` into `ctx.out_dir`; returns the files.
-pub(super) fn write(
+pub(crate) fn write(
     entry: &Entry,
     ctx: &Context,
     o: &Outcome,
+    drift: &[Drift],
+    compared: bool,
     wall: f64,
 ) -> anyhow::Result<Vec<PathBuf>> {
     let dir = &ctx.out_dir;
@@ -162,6 +167,34 @@ pub(super) fn write(
         md.push('\n');
     }
 
+    if compared {
+        let _ = writeln!(md, "## Against the expected quick metrics\n");
+        if drift.is_empty() {
+            let _ = writeln!(
+                md,
+                "Every metric is where `{}` expects it (within {}).\n",
+                expected::quick_path(entry.name),
+                expected::ALLOWED_IN_WORDS
+            );
+        } else {
+            let _ = writeln!(
+                md,
+                "**The quick metrics moved** from `{}` (allowed: {}):\n",
+                expected::quick_path(entry.name),
+                expected::ALLOWED_IN_WORDS
+            );
+            for d in drift {
+                let _ = writeln!(md, "- {d}");
+            }
+            let _ = writeln!(
+                md,
+                "\nIf the change is meant, copy `{}` (in this folder) over `{}` and say why in the commit.\n",
+                expected::SECTION_FILE,
+                expected::quick_path(entry.name)
+            );
+        }
+    }
+
     if !plot_files.is_empty() {
         let _ = writeln!(md, "## Plots\n");
         for (file, title) in &plot_files {
@@ -225,18 +258,28 @@ pub(super) fn write(
         "runs": runs,
         "plots": plot_files.iter().map(|(f, _)| f).collect::<Vec<_>>(),
         "notes": o.notes,
+        "compared_with_expected": compared,
+        "drift": drift.iter().map(Drift::to_json).collect::<Vec<_>>(),
     });
     let path = dir.join("metrics.json");
     write_atomic(&path, serde_json::to_string_pretty(&doc)?.as_bytes())
         .map_err(|e| anyhow::anyhow!("{}: {e}", path.display()))?;
     files.push(path);
+
+    // The expected/quick/NAME.toml that these metrics would make.
+    if compared {
+        let path = dir.join(expected::SECTION_FILE);
+        write_atomic(&path, expected::file_text(entry.name, &o.metrics).as_bytes())
+            .map_err(|e| anyhow::anyhow!("{}: {e}", path.display()))?;
+        files.push(path);
+    }
     Ok(files)
 }
 
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::validate::{PlotSpec, RunInfo, Series};
+    use crate::{PlotSpec, RunInfo, Series};
 
     #[test]
     fn numbers_are_short() {
@@ -258,12 +301,7 @@ mod tests {
         let dir = std::env::temp_dir().join(format!("oilsph-report-{}", std::process::id()));
         let _ = std::fs::remove_dir_all(&dir);
         std::fs::create_dir_all(&dir).unwrap();
-        let ctx = Context {
-            out_dir: dir.clone(),
-            dx: None,
-            quick: true,
-            progress: false,
-        };
+        let ctx = Context::quiet(dir.clone(), None, true);
         let entry = Entry {
             name: "demo",
             summary: "a demo",
@@ -306,8 +344,14 @@ mod tests {
                 out_dir: dir.join("run"),
             }],
         };
-        let files = write(&entry, &ctx, &o, 1.0).unwrap();
-        assert_eq!(files.len(), 3, "{files:?}");
+        let drift = vec![Drift::Moved {
+            metric: "a".into(),
+            expected: 1.2,
+            value: 1.0,
+            allowed: 0.001,
+        }];
+        let files = write(&entry, &ctx, &o, &drift, true, 1.0).unwrap();
+        assert_eq!(files.len(), 4, "{files:?}");
         let md = std::fs::read_to_string(dir.join("report.md")).unwrap();
         assert!(md.starts_with("# Validation `demo`: FAIL"), "{md}");
         assert!(md.contains("![A curve](curve.png)"), "{md}");
@@ -323,6 +367,15 @@ mod tests {
         assert_eq!(j["metrics"][0]["pass"], true);
         assert_eq!(j["metrics"][1]["check"], "at_most");
         assert!(j["metrics"][2]["reference"].is_null());
+        assert_eq!(j["compared_with_expected"], true);
+        assert_eq!(j["drift"][0]["metric"], "a");
+        assert_eq!(j["drift"][0]["kind"], "moved");
+        assert!(md.contains("The quick metrics moved"), "{md}");
+        let section = std::fs::read_to_string(dir.join(crate::expected::SECTION_FILE)).unwrap();
+        assert!(
+            section.starts_with("[demo]\n") && section.contains("\na = 1.0\n"),
+            "{section}"
+        );
         let _ = std::fs::remove_dir_all(&dir);
     }
 }

@@ -12,8 +12,8 @@
 //! Reported: the overshoot of the surge, the lines' mean fairlead tensions against the
 //! catenary's at δ*, and their peaks. The tension histories are plotted.
 
-use super::{run_shipped, Context, Entry, Metric, Outcome, PlotSpec, Series};
-use crate::validate::report::fmt_num;
+use crate::report::fmt_num;
+use crate::{run_shipped, Context, Entry, Metric, Outcome, PlotSpec, Series};
 use anyhow::{anyhow, Context as _};
 use oilsph_core::bodies::Mooring;
 use oilsph_core::math::Vector;
@@ -93,7 +93,7 @@ fn run(ctx: &Context) -> anyhow::Result<Outcome> {
     let diag = &run.diagnostics;
     let x = diag
         .curve("t", &format!("{BODY}_x"))
-        .with_context(|| super::diagnostics_of(&run))?;
+        .with_context(|| crate::diagnostics_of(&run))?;
     let offset: Vec<(f64, f64)> = x.iter().map(|&(t, x)| (t, x - x0)).collect();
     let t_end = offset.last().map_or(0.0, |p| p.0);
     let from = 0.5 * t_end;

@@ -22,11 +22,11 @@
 //! grow (a ≤ [`STABLE_GROWTH`] a₀ throughout); its fitted ω must lie within [`TOLERANCE`]
 //! of theory.
 
-use super::{
+use crate::report::fmt_num;
+use crate::{
     gravity, phase_index, run_shipped, Context, Entry, Metric, Outcome, PlotSpec, Series,
     ShippedRun,
 };
-use crate::validate::report::fmt_num;
 use anyhow::{anyhow, Context as _};
 use oilsph_core::case::MonitorKind;
 use oilsph_core::particles::Kind;
@@ -331,7 +331,7 @@ fn quick_interface(case: &oilsph_io::case_file::LoadedCase) -> anyhow::Result<St
 
 fn run(ctx: &Context) -> anyhow::Result<Outcome> {
     let quick: Vec<String> = if ctx.quick {
-        let case = super::load_shipped(ctx, CASE, &[])?;
+        let case = crate::load_shipped(ctx, CASE, &[])?;
         vec![
             format!("resolution.dx={:?}", ctx.dx_or(QUICK_DX)),
             "time.end=0.6".into(),
