@@ -8,7 +8,12 @@ use std::path::{Path, PathBuf};
 
 fn main() {
     let manifest = PathBuf::from(std::env::var("CARGO_MANIFEST_DIR").expect("set by cargo"));
-    embed(&manifest.join("../../cases"), "SHIPPED_CASES", "shipped_cases.rs", "shipped case");
+    embed(
+        &manifest.join("../../cases"),
+        "SHIPPED_CASES",
+        "shipped_cases.rs",
+        "shipped case",
+    );
     embed(
         &manifest.join("expected/quick"),
         "EXPECTED_QUICK",

@@ -208,6 +208,20 @@ fn toml_number(v: f64) -> String {
     }
 }
 
+/// A metric name as a TOML key: bare when it is letters, digits, `_` and `-`, else quoted
+/// (names such as `height_at_x=5.232_(2.00_L)`).
+fn toml_key(name: &str) -> String {
+    let bare = !name.is_empty()
+        && name
+            .chars()
+            .all(|c| c.is_ascii_alphanumeric() || c == '_' || c == '-');
+    if bare {
+        name.to_string()
+    } else {
+        toml::Value::String(name.to_string()).to_string()
+    }
+}
+
 /// The `expected/quick/NAME.toml` that `metrics` make for the validation `name`: a comment
 /// and one `metric = value` line each, values written in full (they read back exactly).
 pub fn file_text(name: &str, metrics: &[Metric]) -> String {
@@ -218,7 +232,7 @@ pub fn file_text(name: &str, metrics: &[Metric]) -> String {
     let mut seen = std::collections::BTreeSet::new();
     for m in metrics {
         if seen.insert(m.name.as_str()) {
-            s.push_str(&format!("{} = {}\n", m.name, toml_number(m.value)));
+            s.push_str(&format!("{} = {}\n", toml_key(&m.name), toml_number(m.value)));
         }
     }
     s
@@ -283,7 +297,10 @@ mod tests {
             [Drift::NoEntry(_)]
         ));
         assert!(parse("v", "a = \"x\"\n").is_err());
-        assert!(parse("v", "[v]\na = 1.0\n").is_err(), "one flat table per file");
+        assert!(
+            parse("v", "[v]\na = 1.0\n").is_err(),
+            "one flat table per file"
+        );
     }
 
     #[test]
@@ -294,30 +311,43 @@ mod tests {
             Metric::info("c", "", f64::NAN, ""),
             Metric::info("d", "", f64::NEG_INFINITY, ""),
             Metric::info("e", "", 3.0, ""),
+            Metric::info("height_at_x=5.232_(2.00_L)", "", 0.05, "m"),
+            Metric::info("a \"quoted\" one", "", 1.5, ""),
         ];
         let t = table(&file_text("v", &ms));
         assert_eq!(t["v"]["a"], 0.1 + 0.2);
         assert_eq!(t["v"]["b"], -1.234_567_890_123e-7);
         assert!(t["v"]["c"].is_nan());
         assert_eq!(t["v"]["d"], f64::NEG_INFINITY);
+        assert_eq!(t["v"]["height_at_x=5.232_(2.00_L)"], 0.05);
+        assert_eq!(t["v"]["a \"quoted\" one"], 1.5);
         assert_eq!(drift_from(&t, "v", &ms), vec![]);
     }
 
     /// Every validation has its built-in file, and every file names a validation: a
-    /// validation added without its expected metrics fails here.
+    /// validation added without its expected metrics fails here. (A file may hold no
+    /// metric: the quick run is expected to stop before it computes any, and says why in
+    /// a comment.)
     #[test]
     fn the_built_in_files_cover_every_validation() {
         let t = quick().unwrap();
         let names: Vec<&str> = crate::registry().iter().map(|e| e.name).collect();
         for n in &names {
+            assert!(t.contains_key(*n), "{} is missing", quick_path(n));
+        }
+        for (name, text) in embedded::EXPECTED_QUICK {
             assert!(
-                t.get(*n).is_some_and(|s| !s.is_empty()),
-                "{} is missing or empty",
-                quick_path(n)
+                !t[*name].is_empty() || text.contains("# No metrics:"),
+                "{} holds no metric and does not say why (a `# No metrics:` comment)",
+                quick_path(name)
             );
         }
         for k in t.keys() {
-            assert!(names.contains(&k.as_str()), "{} is not a validation", quick_path(k));
+            assert!(
+                names.contains(&k.as_str()),
+                "{} is not a validation",
+                quick_path(k)
+            );
         }
     }
 }

@@ -218,16 +218,25 @@ pub fn summary(entry: &Entry, f: &Finished) -> String {
         let _ = writeln!(s, "  drift {d}");
     }
     if !f.drift.is_empty() {
-        let _ = writeln!(
-            s,
-            "  (the quick metrics moved from {}; if the change is meant, copy {} over it)",
-            expected::quick_path(entry.name),
-            f.files
-                .iter()
-                .find(|p| p.ends_with(expected::SECTION_FILE))
-                .map(|p| p.display().to_string())
-                .unwrap_or_else(|| expected::SECTION_FILE.to_string())
-        );
+        let written = f
+            .files
+            .iter()
+            .find(|p| p.ends_with(expected::SECTION_FILE))
+            .map(|p| p.display().to_string())
+            .unwrap_or_else(|| expected::SECTION_FILE.to_string());
+        let _ = if f.drift.iter().all(|d| matches!(d, Drift::NoEntry(_))) {
+            writeln!(
+                s,
+                "  (no expected quick metrics yet: copy {written} to {})",
+                expected::quick_path(entry.name)
+            )
+        } else {
+            writeln!(
+                s,
+                "  (the quick metrics moved from {}; if the change is meant, copy {written} over it)",
+                expected::quick_path(entry.name)
+            )
+        };
     }
     for file in &f.files {
         let _ = writeln!(s, "  wrote {}", file.display());

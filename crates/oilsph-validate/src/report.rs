@@ -269,8 +269,11 @@ pub(crate) fn write(
     // The expected/quick/NAME.toml that these metrics would make.
     if compared {
         let path = dir.join(expected::SECTION_FILE);
-        write_atomic(&path, expected::file_text(entry.name, &o.metrics).as_bytes())
-            .map_err(|e| anyhow::anyhow!("{}: {e}", path.display()))?;
+        write_atomic(
+            &path,
+            expected::file_text(entry.name, &o.metrics).as_bytes(),
+        )
+        .map_err(|e| anyhow::anyhow!("{}: {e}", path.display()))?;
         files.push(path);
     }
     Ok(files)
@@ -373,7 +376,7 @@ mod tests {
         assert!(md.contains("The quick metrics moved"), "{md}");
         let section = std::fs::read_to_string(dir.join(crate::expected::SECTION_FILE)).unwrap();
         assert!(
-            section.starts_with("[demo]\n") && section.contains("\na = 1.0\n"),
+            section.starts_with("# ") && section.contains("\na = 1.0\n"),
             "{section}"
         );
         let _ = std::fs::remove_dir_all(&dir);
