@@ -1,7 +1,7 @@
 //! Every validation's quick run against its `expected/quick/NAME.toml`. The quick runs of
 //! `dam_break`, `still_water`, `kelvin_helmholtz`, `floating_box_piston` and
 //! `floating_box_flap` are checked for drift by the command-line tests on every
-//! `cargo test`; this test runs all of them (about half an hour with two threads), so it is
+//! `cargo test`; this test runs all of them (about an hour and a half on a 2-core machine), so it is
 //! left out of the default run:
 //!
 //! ```sh
@@ -11,7 +11,7 @@
 use oilsph_validate::{registry, run_entry, Context};
 
 #[test]
-#[ignore = "runs every quick validation (about half an hour): run it with -- --ignored"]
+#[ignore = "runs every quick validation (about an hour and a half): run it with -- --ignored"]
 fn every_quick_validation_keeps_its_expected_metrics() {
     let root = std::env::temp_dir().join(format!("oilsph-expected-{}", std::process::id()));
     let mut moved = Vec::new();
