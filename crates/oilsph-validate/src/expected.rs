@@ -232,7 +232,11 @@ pub fn file_text(name: &str, metrics: &[Metric]) -> String {
     let mut seen = std::collections::BTreeSet::new();
     for m in metrics {
         if seen.insert(m.name.as_str()) {
-            s.push_str(&format!("{} = {}\n", toml_key(&m.name), toml_number(m.value)));
+            s.push_str(&format!(
+                "{} = {}\n",
+                toml_key(&m.name),
+                toml_number(m.value)
+            ));
         }
     }
     s
