@@ -11,6 +11,7 @@ pub mod hysing_tc1;
 pub mod kelvin_helmholtz;
 pub mod moored_float;
 pub mod oil_layer;
+pub mod oil_spreading;
 pub mod poiseuille;
 pub mod rising_plume;
 pub mod static_drop;
@@ -29,6 +30,7 @@ pub fn registry() -> Vec<Entry> {
         static_drop::ENTRY,
         still_water::ENTRY,
         oil_layer::ENTRY,
+        oil_spreading::ENTRY,
         kelvin_helmholtz::ENTRY,
         poiseuille::ENTRY,
         waves::REGULAR,
