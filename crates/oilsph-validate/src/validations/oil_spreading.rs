@@ -38,6 +38,7 @@ use crate::{
 use anyhow::{anyhow, Context as _};
 use oilsph_core::case::MonitorKind;
 use oilsph_core::particles::Kind;
+use oilsph_core::waves::analysis::linear_fit;
 use oilsph_io::output::MONITORS_FILE;
 use oilsph_io::table::read_table;
 
@@ -291,29 +292,19 @@ pub fn fit_k1(pts: &[(f64, f64)], scale: f64) -> f64 {
     num / den
 }
 
-/// The least-squares slope of ln l against ln t.
+/// The least-squares slope of ln l against ln t (NaN with fewer than two points).
 pub fn fit_exponent(pts: &[(f64, f64)]) -> f64 {
-    let xy: Vec<(f64, f64)> = pts.iter().map(|&(t, l)| (t.ln(), l.ln())).collect();
-    let n = xy.len() as f64;
-    let mx = xy.iter().map(|p| p.0).sum::<f64>() / n;
-    let my = xy.iter().map(|p| p.1).sum::<f64>() / n;
-    let sxy: f64 = xy.iter().map(|p| (p.0 - mx) * (p.1 - my)).sum();
-    let sxx: f64 = xy.iter().map(|p| (p.0 - mx) * (p.0 - mx)).sum();
-    sxy / sxx
+    let (x, y): (Vec<f64>, Vec<f64>) = pts.iter().map(|&(t, l)| (t.ln(), l.ln())).unzip();
+    linear_fit(&x, &y).map_or(f64::NAN, |(slope, _)| slope)
 }
 
 /// (k₁, t₀) of l = k₁ s (t − t₀)^{2/3}: l^{3/2} = (k₁ s)^{3/2} (t − t₀) is linear in t, fitted
-/// by least squares.
+/// by least squares (NaN with fewer than two points).
 pub fn fit_k1_shifted(pts: &[(f64, f64)], scale: f64) -> (f64, f64) {
-    let xy: Vec<(f64, f64)> = pts.iter().map(|&(t, l)| (t, l.powf(1.5))).collect();
-    let n = xy.len() as f64;
-    let mx = xy.iter().map(|p| p.0).sum::<f64>() / n;
-    let my = xy.iter().map(|p| p.1).sum::<f64>() / n;
-    let sxy: f64 = xy.iter().map(|p| (p.0 - mx) * (p.1 - my)).sum();
-    let sxx: f64 = xy.iter().map(|p| (p.0 - mx) * (p.0 - mx)).sum();
-    let slope = sxy / sxx;
-    let t0 = mx - my / slope;
-    (slope.powf(2.0 / 3.0) / scale, t0)
+    let (x, y): (Vec<f64>, Vec<f64>) = pts.iter().map(|&(t, l)| (t, l.powf(1.5))).unzip();
+    linear_fit(&x, &y).map_or((f64::NAN, f64::NAN), |(slope, b)| {
+        (slope.powf(2.0 / 3.0) / scale, -b / slope)
+    })
 }
 
 #[cfg(test)]
