@@ -7,7 +7,7 @@
 mod common;
 use common::{oilsph, scratch};
 
-const NAMES: [&str; 17] = [
+const NAMES: [&str; 18] = [
     "dam_break",
     "hydrostatic",
     "hysing_tc1",
@@ -15,6 +15,7 @@ const NAMES: [&str; 17] = [
     "static_drop",
     "still_water",
     "oil_layer",
+    "oil_spreading",
     "kelvin_helmholtz",
     "poiseuille",
     "regular_waves_flat",

@@ -45,7 +45,7 @@ use oilsph_io::table::read_table;
 /// The registry entry.
 pub const ENTRY: Entry = Entry {
     name: "oil_spreading",
-    summary: "Oil lens spreading on still water (Fay 1969, Hoult 1972): k1 of l = k1 (Δ g A t²)^(1/3) in 1.39–1.61, exponent 2/3 (10%)",
+    summary: "Oil lens (area A) spreading on still water (Fay 1969, Hoult 1972): half-length l = k1 (Δ g (A/2) t²)^(1/3), k1 in 1.39–1.61, exponent 2/3 (10%)",
     run,
 };
 
