@@ -71,6 +71,9 @@ pub struct StudySpec {
     /// Pictures of every variant.
     #[serde(default)]
     pub pictures: Option<PictureSpec>,
+    /// Metrics plotted against a numeric grid axis, one line per value of the other axes.
+    #[serde(default)]
+    pub sweeps: Vec<SweepSpec>,
 }
 
 /// One named variant.
@@ -193,6 +196,132 @@ pub struct CurveSpec {
     pub y_label: Option<String>,
 }
 
+/// A metric against a numeric axis of the grid: one line for every combination of the
+/// named variant and the other axes, and optionally where each line first crosses a
+/// threshold (a first-loss speed).
+#[derive(Clone, Debug, Deserialize, Serialize, PartialEq)]
+#[serde(deny_unknown_fields)]
+pub struct SweepSpec {
+    /// File stem of the PNG.
+    pub name: String,
+    /// The metric (by name) on the vertical axis.
+    pub metric: String,
+    /// The grid axis on the horizontal one; its values must be numbers (a case key's
+    /// values, or `value` in each `{ name, set, value }`).
+    pub axis: String,
+    /// Plot title.
+    #[serde(default)]
+    pub title: Option<String>,
+    /// Label of the horizontal axis (with its unit).
+    #[serde(default)]
+    pub x_label: Option<String>,
+    /// Where each line first crosses a value: `{ below = 99.0 }` or `{ above = 1.0 }`.
+    #[serde(default)]
+    pub threshold: Option<Threshold>,
+}
+
+/// A threshold of a sweep: exactly one of `below` and `above`.
+#[derive(Clone, Copy, Debug, Deserialize, Serialize, PartialEq)]
+#[serde(deny_unknown_fields)]
+pub struct Threshold {
+    /// The metric falls below this.
+    #[serde(default)]
+    pub below: Option<f64>,
+    /// The metric rises above this.
+    #[serde(default)]
+    pub above: Option<f64>,
+}
+
+impl Threshold {
+    /// Whether `y` has crossed it (NaN never has).
+    pub fn crossed(&self, y: f64) -> bool {
+        match (self.below, self.above) {
+            (Some(b), None) => y < b,
+            (None, Some(a)) => y > a,
+            _ => false,
+        }
+    }
+
+    fn words(&self) -> String {
+        match (self.below, self.above) {
+            (Some(b), None) => format!("below {}", fmt(b)),
+            (None, Some(a)) => format!("above {}", fmt(a)),
+            _ => "?".into(),
+        }
+    }
+}
+
+/// Where a line of a sweep first crosses its threshold, going up the axis: the last axis
+/// value before the first crossing (None if the first point already crosses) and the
+/// first crossing (None if none). Points with a NaN value are skipped.
+pub fn first_crossing(points: &[(f64, f64)], threshold: &Threshold) -> (Option<f64>, Option<f64>) {
+    let mut last_ok = None;
+    for &(x, y) in points.iter().filter(|p| p.1.is_finite()) {
+        if threshold.crossed(y) {
+            return (last_ok, Some(x));
+        }
+        last_ok = Some(x);
+    }
+    (last_ok, None)
+}
+
+/// One value of a grid axis for a variant: the axis, the part of the variant's name it
+/// gave and its number (where the axis has numbers).
+#[derive(Clone, Debug, Deserialize, Serialize, PartialEq)]
+pub struct AxisValue {
+    /// The axis (its key in `[grid]`).
+    pub axis: String,
+    /// The part of the variant's name.
+    pub part: String,
+    /// The value as a number: a number given to a case key, or `value` of a named set.
+    pub value: Option<f64>,
+}
+
+/// The lines of a sweep: for every combination of the named variant and the variant's
+/// other axes (the label), the (axis value, metric) points in plan order, sorted by the
+/// axis value. Variants without a number on the axis are left out.
+pub fn sweep_lines(
+    variants: &[PlannedVariant],
+    results: &[VariantResult],
+    sweep: &SweepSpec,
+) -> Vec<(String, Vec<(f64, f64)>)> {
+    let mut lines: Vec<(String, Vec<(f64, f64)>)> = Vec::new();
+    for (v, r) in variants.iter().zip(results) {
+        let Some(x) = v
+            .axes
+            .iter()
+            .find(|a| a.axis == sweep.axis)
+            .and_then(|a| a.value)
+        else {
+            continue;
+        };
+        let mut parts: Vec<&str> = Vec::new();
+        if !v.named.is_empty() {
+            parts.push(&v.named);
+        }
+        parts.extend(
+            v.axes
+                .iter()
+                .filter(|a| a.axis != sweep.axis && !a.part.is_empty())
+                .map(|a| a.part.as_str()),
+        );
+        let label = if parts.is_empty() {
+            "all".to_string()
+        } else {
+            parts.join("_")
+        };
+        let y = r.metrics.get(&sweep.metric).copied().unwrap_or(f64::NAN);
+        match lines.iter_mut().find(|l| l.0 == label) {
+            Some(l) => l.1.push((x, y)),
+            None => lines.push((label, vec![(x, y)])),
+        }
+    }
+    for l in &mut lines {
+        l.1.sort_by(|a, b| a.0.total_cmp(&b.0));
+    }
+    lines
+}
+
 /// Pictures of every variant.
 #[derive(Clone, Debug, Deserialize, Serialize, PartialEq)]
 #[serde(deny_unknown_fields)]
@@ -253,6 +382,12 @@ pub struct PlannedVariant {
     pub note: Option<String>,
     /// Particles (from the set-up).
     pub particles: usize,
+    /// The named variant it comes from (empty for the grid alone).
+    #[serde(default)]
+    pub named: String,
+    /// Its value of every grid axis, in key order.
+    #[serde(default)]
+    pub axes: Vec<AxisValue>,
 }
 
 /// A planned study.
@@ -323,8 +458,9 @@ fn valid_variant_name(s: &str) -> bool {
             .all(|c| c.is_ascii_alphanumeric() || "_-.=".contains(c))
 }
 
-/// A value of a grid axis given as `{ name, set }`: its name and overrides.
-fn override_set(v: &toml::Value) -> Option<(String, Vec<String>)> {
+/// A value of a grid axis given as `{ name, set }` or `{ name, set, value }`: its name,
+/// overrides and number.
+fn override_set(v: &toml::Value) -> Option<(String, Vec<String>, Option<f64>)> {
     let t = v.as_table()?;
     let name = t.get("name")?.as_str()?.to_string();
     let set = t
@@ -333,7 +469,20 @@ fn override_set(v: &toml::Value) -> Option<(String, Vec<String>)> {
         .iter()
         .map(|s| s.as_str().map(String::from))
         .collect::<Option<Vec<_>>>()?;
-    (t.len() == 2).then_some((name, set))
+    let value = match t.get("value") {
+        None => None,
+        Some(x) => Some(number(x)?),
+    };
+    (t.len() == 2 + usize::from(value.is_some())).then_some((name, set, value))
+}
+
+/// A TOML integer or float as a number.
+fn number(v: &toml::Value) -> Option<f64> {
+    match v {
+        toml::Value::Float(f) => Some(*f),
+        toml::Value::Integer(i) => Some(*i as f64),
+        _ => None,
+    }
 }
 
 /// A grid value as an override value (TOML) and as part of a variant name.
@@ -362,13 +511,16 @@ fn short_key(k: &str) -> &str {
         .unwrap_or(k)
 }
 
-/// A variant before it is resolved: name, case file, overrides, references, note.
+/// A variant before it is resolved: name, case file, overrides, references, note, the
+/// named variant's name and the grid axes' values.
 type Expanded = (
     String,
     PathBuf,
     Vec<String>,
     BTreeMap<String, f64>,
     Option<String>,
+    String,
+    Vec<AxisValue>,
 );
 
 /// The variants of `spec`, grid expanded.
@@ -402,36 +554,44 @@ fn expand(spec: &StudySpec, study_dir: &Path) -> Vec<Expanded> {
             .collect()
     };
     // The grid's combinations, in key order, the last key fastest.
-    let mut combos: Vec<(String, Vec<String>)> = vec![(String::new(), Vec::new())];
+    let mut combos: Vec<(String, Vec<String>, Vec<AxisValue>)> =
+        vec![(String::new(), Vec::new(), Vec::new())];
     for (key, values) in &spec.grid {
         let mut next = Vec::new();
-        for (name, sets) in &combos {
+        for (name, sets, axes) in &combos {
             for v in values {
-                let (part, extra) = match override_set(v) {
-                    Some((n, set)) => (n, set),
+                let (part, extra, value) = match override_set(v) {
+                    Some((n, set, value)) => (n, set, value),
                     None => {
                         let (text, vname) = grid_value(v);
                         (
                             format!("{}={vname}", short_key(key)),
                             vec![format!("{key}={text}")],
+                            number(v),
                         )
                     }
                 };
                 let n = match (name.is_empty(), part.is_empty()) {
                     (_, true) => name.clone(),
-                    (true, false) => part,
+                    (true, false) => part.clone(),
                     (false, false) => format!("{name}_{part}"),
                 };
                 let mut s = sets.clone();
                 s.extend(extra);
-                next.push((n, s));
+                let mut a = axes.clone();
+                a.push(AxisValue {
+                    axis: key.clone(),
+                    part,
+                    value,
+                });
+                next.push((n, s, a));
             }
         }
         combos = next;
     }
     let mut out = Vec::new();
     for (vname, file, sets, reference, note) in &named {
-        for (gname, gsets) in &combos {
+        for (gname, gsets, gaxes) in &combos {
             let name = match (vname.is_empty(), gname.is_empty()) {
                 (true, true) => "base".to_string(),
                 (true, false) => gname.clone(),
@@ -441,7 +601,15 @@ fn expand(spec: &StudySpec, study_dir: &Path) -> Vec<Expanded> {
             let mut all = spec.set.clone();
             all.extend(sets.iter().cloned());
             all.extend(gsets.iter().cloned());
-            out.push((name, file.clone(), all, reference.clone(), note.clone()));
+            out.push((
+                name,
+                file.clone(),
+                all,
+                reference.clone(),
+                note.clone(),
+                vname.clone(),
+                gaxes.clone(),
+            ));
         }
     }
     out
@@ -497,7 +665,7 @@ pub fn plan(study: &Path, dir: &Path) -> anyhow::Result<Plan> {
             if v.is_table() && override_set(v).is_none() {
                 return Err(bad(
                     format!("grid.{key}[{k}]"),
-                    "a table value must be { name = \"...\", set = [\"KEY=VALUE\", ...] }".into(),
+                    "a table value must be { name = \"...\", set = [\"KEY=VALUE\", ...] }, with an optional number value = 0.3".into(),
                     "give the value's name and its overrides",
                 )
                 .into());
@@ -505,6 +673,7 @@ pub fn plan(study: &Path, dir: &Path) -> anyhow::Result<Plan> {
         }
     }
     check_metrics(&spec, study)?;
+    check_sweeps(&spec, study)?;
     let expanded = expand(&spec, &study_dir);
     let mut seen: Vec<&str> = Vec::new();
     for (n, ..) in &expanded {
@@ -520,7 +689,7 @@ pub fn plan(study: &Path, dir: &Path) -> anyhow::Result<Plan> {
     }
     std::fs::create_dir_all(dir).with_context(|| dir.display().to_string())?;
     let mut variants = Vec::new();
-    for (k, (vname, file, overrides, reference, note)) in expanded.iter().enumerate() {
+    for (k, (vname, file, overrides, reference, note, named, axes)) in expanded.iter().enumerate() {
         let place = format!("variant {k} ({vname})");
         let mut loaded = case_file::load(file, overrides).map_err(|e| StudyError {
             file: study.to_path_buf(),
@@ -575,6 +744,8 @@ pub fn plan(study: &Path, dir: &Path) -> anyhow::Result<Plan> {
             reference: reference.clone(),
             note: note.clone(),
             particles: sim.particles.len(),
+            named: named.clone(),
+            axes: axes.clone(),
         });
     }
     let plan = Plan {
@@ -593,6 +764,60 @@ pub fn plan(study: &Path, dir: &Path) -> anyhow::Result<Plan> {
         .collect();
     write_atomic(&dir.join("commands.txt"), commands.as_bytes())?;
     Ok(plan)
+}
+
+fn check_sweeps(spec: &StudySpec, study: &Path) -> Result<(), StudyError> {
+    let bad = |place: String, message: String, fix: &str| StudyError {
+        file: study.to_path_buf(),
+        place,
+        message,
+        fix: fix.to_string(),
+    };
+    for (k, w) in spec.sweeps.iter().enumerate() {
+        let f = |key: &str| format!("sweeps[{k}].{key}");
+        if !spec.metrics.iter().any(|m| m.name == w.metric) {
+            return Err(bad(
+                f("metric"),
+                format!("no metric is called \"{}\"", w.metric),
+                "name a metric of [[metrics]]",
+            ));
+        }
+        let Some(values) = spec.grid.get(&w.axis) else {
+            return Err(bad(
+                f("axis"),
+                format!("the grid has no axis \"{}\"", w.axis),
+                "name a key of [grid]",
+            ));
+        };
+        for (j, v) in values.iter().enumerate() {
+            let has_number = match override_set(v) {
+                Some((_, _, value)) => value.is_some(),
+                None => number(v).is_some(),
+            };
+            if !has_number {
+                return Err(bad(
+                    format!("grid.{}[{j}]", w.axis),
+                    format!("has no number for sweeps[{k}] to plot it against",),
+                    "give the axis numbers, or each { name, set } a value = 0.3",
+                ));
+            }
+        }
+        if let Some(t) = &w.threshold {
+            let ok = match (t.below, t.above) {
+                (Some(b), None) => b.is_finite(),
+                (None, Some(a)) => a.is_finite(),
+                _ => false,
+            };
+            if !ok {
+                return Err(bad(
+                    f("threshold"),
+                    "needs exactly one finite value, below or above".into(),
+                    "give threshold = { below = 99.0 } or { above = 1.0 }",
+                ));
+            }
+        }
+    }
+    Ok(())
 }
 
 fn check_metrics(spec: &StudySpec, study: &Path) -> Result<(), StudyError> {
@@ -1273,6 +1498,61 @@ pub fn report(plan: &Plan, pictures: bool) -> anyhow::Result<PathBuf> {
             ));
         }
     }
+    // Sweeps: a metric against an axis, with the first crossing of a threshold.
+    for w in &spec.sweeps {
+        let lines = sweep_lines(&plan.variants, &res, w);
+        if lines.is_empty() {
+            continue;
+        }
+        let metric = spec.metrics.iter().find(|m| m.name == w.metric);
+        let y_label = metric.map_or(w.metric.clone(), |m| {
+            let label = m.label.clone().unwrap_or_else(|| m.name.clone());
+            if m.unit.is_empty() {
+                label
+            } else {
+                format!("{label} ({})", m.unit)
+            }
+        });
+        let title = w
+            .title
+            .clone()
+            .unwrap_or_else(|| format!("{} against {}", w.metric, w.axis));
+        let plot = PlotSpec {
+            title: title.clone(),
+            x_label: w.x_label.clone().unwrap_or_else(|| w.axis.clone()),
+            y_label,
+            series: lines
+                .iter()
+                .map(|(label, pts)| {
+                    Series::line(
+                        label.clone(),
+                        pts.iter().copied().filter(|p| p.1.is_finite()).collect(),
+                    )
+                })
+                .collect(),
+        };
+        md.push_str(&format!("\n## {title}\n\n"));
+        let file = format!("{}.png", w.name);
+        if write_png(&dir.join(&file), &plot).is_ok() {
+            md.push_str(&format!("![{title}]({file})\n"));
+        }
+        if let Some(t) = &w.threshold {
+            md.push_str(&format!(
+                "\nWhere `{}` first goes {} along `{}`:\n\n| line | last value not crossed | first value crossed |\n|---|---|---|\n",
+                w.metric,
+                t.words(),
+                w.axis
+            ));
+            for (label, pts) in &lines {
+                let (ok, cross) = first_crossing(pts, t);
+                md.push_str(&format!(
+                    "| {label} | {} | {} |\n",
+                    ok.map_or("–".into(), fmt),
+                    cross.map_or("none".into(), fmt)
+                ));
+            }
+        }
+    }
     // Pictures.
     if let (true, Some(p)) = (pictures, &spec.pictures) {
         let field = Field::parse(&p.field)
@@ -1328,6 +1608,140 @@ pub fn report(plan: &Plan, pictures: bool) -> anyhow::Result<PathBuf> {
     let path = dir.join("report.md");
     write_atomic(&path, md.as_bytes())?;
     Ok(path)
+}
+
+#[cfg(test)]
+mod sweep_tests {
+    use super::*;
+
+    fn variant(named: &str, axes: &[(&str, &str, Option<f64>)]) -> PlannedVariant {
+        PlannedVariant {
+            name: String::new(),
+            source: PathBuf::new(),
+            overrides: Vec::new(),
+            case_file: PathBuf::new(),
+            out: PathBuf::new(),
+            command: String::new(),
+            reference: BTreeMap::new(),
+            note: None,
+            particles: 0,
+            named: named.into(),
+            axes: axes
+                .iter()
+                .map(|&(axis, part, value)| AxisValue {
+                    axis: axis.into(),
+                    part: part.into(),
+                    value,
+                })
+                .collect(),
+        }
+    }
+
+    fn result(held: f64) -> VariantResult {
+        VariantResult {
+            name: String::new(),
+            state: VariantState::Completed,
+            metrics: BTreeMap::from([("held".to_string(), held)]),
+            reference: BTreeMap::new(),
+            wall_seconds: None,
+            particles: 0,
+            steps: None,
+            thin_corrections: 0,
+        }
+    }
+
+    #[test]
+    fn lines_group_by_the_other_axes_and_sort_by_the_swept_one() {
+        // Two drafts x three speeds, the speeds out of order in the plan.
+        let mut vs = Vec::new();
+        let mut rs = Vec::new();
+        for (d, held) in [
+            ("D0.3", [100.0, 97.0, 100.0]),
+            ("D0.6", [100.0, 100.0, 100.0]),
+        ] {
+            for (k, (u, part)) in [(0.2, "U0.2"), (0.4, "U0.4"), (0.3, "U0.3")]
+                .iter()
+                .enumerate()
+            {
+                vs.push(variant(
+                    "",
+                    &[("draft", d, None), ("speed", part, Some(*u))],
+                ));
+                rs.push(result(held[k]));
+            }
+        }
+        let sweep = SweepSpec {
+            name: "first_loss".into(),
+            metric: "held".into(),
+            axis: "speed".into(),
+            title: None,
+            x_label: None,
+            threshold: Some(Threshold {
+                below: Some(99.0),
+                above: None,
+            }),
+        };
+        let lines = sweep_lines(&vs, &rs, &sweep);
+        assert_eq!(lines.len(), 2);
+        assert_eq!(lines[0].0, "D0.3");
+        assert_eq!(lines[0].1, vec![(0.2, 100.0), (0.3, 100.0), (0.4, 97.0)]);
+        let t = sweep.threshold.unwrap();
+        assert_eq!(first_crossing(&lines[0].1, &t), (Some(0.3), Some(0.4)));
+        assert_eq!(first_crossing(&lines[1].1, &t), (Some(0.4), None));
+        // Crossed at the first point; a NaN (a variant that did not complete) is skipped.
+        assert_eq!(first_crossing(&[(0.2, 50.0)], &t), (None, Some(0.2)));
+        assert_eq!(
+            first_crossing(&[(0.2, 100.0), (0.3, f64::NAN), (0.4, 98.0)], &t),
+            (Some(0.2), Some(0.4))
+        );
+        let above = Threshold {
+            below: None,
+            above: Some(1.0),
+        };
+        assert_eq!(
+            first_crossing(&[(0.2, 0.5), (0.3, 1.5)], &above),
+            (Some(0.2), Some(0.3))
+        );
+    }
+
+    #[test]
+    fn a_sweep_needs_a_metric_an_axis_and_numbers_on_it() {
+        let spec = |sweep: &str| -> StudySpec {
+            toml::from_str(&format!(
+                "base = \"c.toml\"\n[grid]\nspeed = [{{ name = \"a\", value = 0.2, set = [] }}, {{ name = \"b\", set = [] }}]\nangle = [0.0, 30.0]\n[[metrics]]\nname = \"held\"\ncolumn = \"x\"\n[[sweeps]]\n{sweep}"
+            ))
+            .unwrap()
+        };
+        let file = Path::new("s.toml");
+        let err = |sweep: &str| check_sweeps(&spec(sweep), file).unwrap_err().to_string();
+        assert!(check_sweeps(
+            &spec("name = \"p\"\nmetric = \"held\"\naxis = \"angle\""),
+            file
+        )
+        .is_ok());
+        let e = err("name = \"p\"\nmetric = \"held\"\naxis = \"speed\"");
+        assert!(e.contains("grid.speed[1]") && e.contains("value"), "{e}");
+        assert!(err("name = \"p\"\nmetric = \"lost\"\naxis = \"angle\"").contains("no metric"));
+        assert!(err("name = \"p\"\nmetric = \"held\"\naxis = \"draft\"").contains("no axis"));
+        let e = err("name = \"p\"\nmetric = \"held\"\naxis = \"angle\"\nthreshold = { below = 1.0, above = 2.0 }");
+        assert!(e.contains("exactly one"), "{e}");
+    }
+
+    #[test]
+    fn named_sets_carry_their_number() {
+        let v: toml::Value = toml::from_str::<toml::Table>(
+            "a = { name = \"U0.30\", set = [\"time.end=8.0\"], value = 0.3 }\nb = { name = \"x\", set = [] }\nc = { name = \"x\", set = [], value = \"fast\" }",
+        )
+        .unwrap()
+        .into();
+        let (n, set, value) = override_set(&v["a"]).unwrap();
+        assert_eq!((n.as_str(), set.len(), value), ("U0.30", 1, Some(0.3)));
+        assert_eq!(override_set(&v["b"]).unwrap().2, None);
+        assert!(
+            override_set(&v["c"]).is_none(),
+            "a value that is not a number"
+        );
+    }
 }
 
 #[cfg(test)]
