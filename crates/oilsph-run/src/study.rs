@@ -455,7 +455,7 @@ pub fn load(path: &Path) -> Result<StudySpec, StudyError> {
 fn valid_variant_name(s: &str) -> bool {
     !s.is_empty()
         && s.chars()
-            .all(|c| c.is_ascii_alphanumeric() || "_-.=".contains(c))
+            .all(|c| c.is_ascii_alphanumeric() || "_-+.=".contains(c))
 }
 
 /// A value of a grid axis given as `{ name, set }` or `{ name, set, value }`: its name,
@@ -637,7 +637,7 @@ pub fn plan(study: &Path, dir: &Path) -> anyhow::Result<Plan> {
             return Err(bad(
                 format!("variants[{k}].name"),
                 format!("\"{}\" is not a usable name", v.name),
-                "use letters, digits, _, -, . and = only",
+                "use letters, digits, _, -, +, . and = only",
             )
             .into());
         }

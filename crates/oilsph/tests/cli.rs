@@ -215,6 +215,36 @@ fn every_shipped_case_passes_check() {
 }
 
 #[test]
+fn every_shipped_study_plans() {
+    let dir = common::root().join("studies");
+    let tmp = scratch("shipped_studies");
+    let mut n = 0;
+    for e in std::fs::read_dir(dir).unwrap() {
+        let p = e.unwrap().path();
+        if p.extension().is_some_and(|x| x == "toml") {
+            let stem = p.file_stem().unwrap().to_str().unwrap().to_string();
+            let out_dir = tmp.join(&stem);
+            let out = run(&[
+                "study",
+                "plan",
+                p.to_str().unwrap(),
+                "--out",
+                out_dir.to_str().unwrap(),
+            ]);
+            assert!(
+                out.status.success(),
+                "{}: {}",
+                p.display(),
+                String::from_utf8_lossy(&out.stderr)
+            );
+            assert!(out_dir.join("plan.json").exists(), "{stem}: no plan.json");
+            n += 1;
+        }
+    }
+    assert!(n >= 4, "{n} studies");
+}
+
+#[test]
 fn bench_prints_particle_steps_per_second() {
     let out = run(&[
         "bench",

@@ -265,7 +265,7 @@ impl Case {
                 valid_file_name(name),
                 "name",
                 format!("\"{}\" cannot name the output folder", name.escape_debug()),
-                "use letters, digits, _, -, . and = only (not starting with .), e.g. name = \"dam_break\"",
+                "use letters, digits, _, -, +, . and = only (not starting with .), e.g. name = \"dam_break\"",
             )?;
         }
         let (dx, h) = resolution(spec)?;
@@ -1106,7 +1106,7 @@ fn valid_file_name(name: &str) -> bool {
         && !name.starts_with('.')
         && name
             .chars()
-            .all(|c| c.is_ascii_alphanumeric() || "_-.=".contains(c))
+            .all(|c| c.is_ascii_alphanumeric() || "_-+.=".contains(c))
 }
 
 /// True for a name that can head a CSV column: letters, digits, `_` and `-`.
