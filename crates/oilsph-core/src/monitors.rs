@@ -5,7 +5,8 @@
 //! - **line** x = X: the share past the line, S = Σ_{x_i > X} m_i / M_P (column
 //!   `P_past_x=X`), and the flux across it as a share of the phase per second,
 //!   Φ = Σ_i m_i u_i δ(x_i − X) / M_P (1/s, column `P_flux_x=X`), δ the hat of half-width dx
-//!   and unit integral, so that dS/dt ≈ Φ;
+//!   and unit integral, so that dS/dt ≈ Φ; for a line that moves with a body at velocity
+//!   U_b, u_i − U_b (the flux across the moving line), so that dS/dt ≈ Φ still holds;
 //! - **zone** Z (a polygon): the share inside, Σ_{r_i ∈ Z} m_i / M_P (column `name_P_share`).
 //!   A point on an edge shared by two zones belongs to exactly one of them (the half-open
 //!   crossing rule of [`crate::geometry::point_in_polygon`]), so zones that tile the domain
@@ -399,17 +400,35 @@ pub fn columns(monitors: &[Monitor], phase_names: &[String]) -> Vec<String> {
         .collect()
 }
 
+/// Where a monitor is now against where it was built: the displacement and the velocity
+/// of the body it follows (both zero for a fixed monitor).
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct Frame {
+    /// Translation from where the monitor was built (m).
+    pub shift: Vector,
+    /// Its velocity now (m/s): a line's flux is counted relative to it.
+    pub velocity: Vector,
+}
+
+impl Frame {
+    /// A monitor that does not move.
+    pub const STILL: Frame = Frame {
+        shift: Vector::ZERO,
+        velocity: Vector::ZERO,
+    };
+}
+
 /// Every monitor's values for the fluid particles of `p` (spacing `dx`, m), in the order
-/// of [`columns`]. `shift[k]` (m) translates monitor k from where it was built (the
-/// displacement of the body it follows; zero for a fixed one).
+/// of [`columns`]. `frames[k]` moves monitor k from where it was built (the displacement
+/// and velocity of the body it follows; [`Frame::STILL`] for a fixed one).
 pub fn evaluate(
     monitors: &[Monitor],
-    shift: &[Vector],
+    frames: &[Frame],
     p: &Particles,
     dx: Real,
     n_phases: usize,
 ) -> Vec<Real> {
-    assert_eq!(monitors.len(), shift.len(), "one shift per monitor");
+    assert_eq!(monitors.len(), frames.len(), "one frame per monitor");
     let mut mass = vec![0.0; n_phases];
     for i in 0..p.len() {
         if p.kind[i] == Kind::Fluid {
@@ -430,7 +449,8 @@ pub fn evaluate(
         Vec::new()
     };
     let mut out = Vec::new();
-    for (m, &d) in monitors.iter().zip(shift) {
+    for (m, frame) in monitors.iter().zip(frames) {
+        let d = frame.shift;
         for &ph in m.phases() {
             let of_phase = (0..p.len()).filter(|&i| p.kind[i] == Kind::Fluid && p.phase[i] == ph);
             match m {
@@ -442,7 +462,7 @@ pub fn evaluate(
                             past += p.mass[i];
                         }
                         let w = (1.0 - s.abs() / dx).max(0.0) / dx;
-                        flux += p.mass[i] * p.vel[i].x * w;
+                        flux += p.mass[i] * (p.vel[i].x - frame.velocity.x) * w;
                     }
                     out.push(share(past, ph));
                     out.push(share(flux, ph));
@@ -607,9 +627,9 @@ mod tests {
         }
     }
 
-    /// No shift for each of `n` monitors.
-    fn still(n: usize) -> Vec<Vector> {
-        vec![Vector::ZERO; n]
+    /// No motion for each of `n` monitors.
+    fn still(n: usize) -> Vec<Frame> {
+        vec![Frame::STILL; n]
     }
 
     #[test]
@@ -685,19 +705,20 @@ mod tests {
         // x = 1.8, past it 2 slick columns of 2 particles and the drop; the zone covers
         // 0.8 ≤ x < 1.8, 1.1 ≤ y < 1.5: the slick's top row from x = 1.05 to 1.75 (8
         // particles; as built it holds both rows from x = 1.05 to 1.45, 10).
-        let v = evaluate(
-            &m,
-            &[Vector::new(0.3, 0.2), Vector::new(0.3, 0.2)],
-            &p,
-            DX,
-            2,
-        );
+        // Moving at 0.2 m/s: the slick (0.5 m/s) crosses the line at 0.3 m/s relative to it.
+        let moving = Frame {
+            shift: Vector::new(0.3, 0.2),
+            velocity: Vector::new(0.2, 0.0),
+        };
+        let v = evaluate(&m, &[moving, moving], &p, DX, 2);
         assert!(
             (v[0] - (2.0 * 2.0 * 8.0 + 8.0) / (21.0 * 8.0)).abs() < 1e-12,
             "{}",
             v[0]
         );
         assert!((v[3] - 8.0 * 8.0 / (21.0 * 8.0)).abs() < 1e-12, "{}", v[3]);
+        let flux = (4.0 * 8.0 * 0.3 * 0.5 / DX) / (21.0 * 8.0);
+        assert!((v[1] - flux).abs() < 1e-12, "{} {flux}", v[1]);
         // Unshifted, the same monitors read as built.
         let at_rest = evaluate(&m, &still(2), &p, DX, 2);
         assert!((at_rest[0] - (10.0 * 8.0 + 8.0) / (21.0 * 8.0)).abs() < 1e-12);
@@ -757,7 +778,7 @@ mod tests {
             wavelength: lambda,
             phases: vec![1],
         };
-        let v = evaluate(std::slice::from_ref(&m), &[Vector::ZERO], &layer(a), DX, 2);
+        let v = evaluate(std::slice::from_ref(&m), &[Frame::STILL], &layer(a), DX, 2);
         assert!((v[0] - a).abs() < 2e-3 * a, "amplitude {}", v[0]);
         let want = phi + std::f64::consts::PI;
         let d = (v[1] - want).rem_euclid(2.0 * std::f64::consts::PI);
@@ -766,7 +787,7 @@ mod tests {
             "phase {}",
             v[1]
         );
-        let flat = evaluate(&[m], &[Vector::ZERO], &layer(0.0), DX, 2);
+        let flat = evaluate(&[m], &[Frame::STILL], &layer(0.0), DX, 2);
         assert!(flat[0] < 1e-12, "flat: {}", flat[0]);
     }
 }

@@ -754,23 +754,27 @@ impl Simulation {
     /// The values of the case's monitors for the current state, in the order of
     /// [`crate::monitors::columns`].
     pub fn monitor_values(&self) -> Vec<Real> {
+        use crate::monitors::Frame;
         let bodies = &self.system.bodies;
-        let shift: Vec<Vector> = self
+        let frames: Vec<Frame> = self
             .case
             .monitors
             .iter()
             .map(|m| {
                 m.follow()
                     .and_then(|name| bodies.index(name))
-                    .map_or(Vector::ZERO, |k| {
+                    .map_or(Frame::STILL, |k| {
                         let b = &bodies.list[k];
-                        b.pose(self.time).apply(b.reference) - b.reference
+                        Frame {
+                            shift: b.pose(self.time).apply(b.reference) - b.reference,
+                            velocity: b.reference_velocity(self.time),
+                        }
                     })
             })
             .collect();
         crate::monitors::evaluate(
             &self.case.monitors,
-            &shift,
+            &frames,
             &self.particles,
             self.case.dx,
             self.case.params.phases.len(),

@@ -137,6 +137,18 @@ impl Body {
         }
     }
 
+    /// The velocity (m/s) at time `t` (s) of the body point that was at the reference point
+    /// at rest: zero for a fixed body.
+    pub fn reference_velocity(&self, t: Real) -> Vector {
+        match self.rigid(t) {
+            None => Vector::ZERO,
+            Some((pose, twist)) => {
+                let rel = pose.apply(self.reference) - (pose.pivot + pose.offset);
+                twist.velocity + Vector::new(-twist.omega * rel.y, twist.omega * rel.x)
+            }
+        }
+    }
+
     /// The pose and twist at time `t` (s) of a moving body; `None` for a fixed one.
     fn rigid(&self, t: Real) -> Option<(Pose, Twist)> {
         match &self.motion {
@@ -797,6 +809,47 @@ mod tests {
             angle: 0.0,
             gap: 0.0,
         }
+    }
+
+    #[test]
+    fn the_reference_point_moves_with_the_body() {
+        // Towed at 0.3 m/s after a 1 s ramp from t = 0.5 s; at rest, and half-way up it.
+        let tow = Motion::Prescribed(Box::new(Prescribed {
+            path: Path::Tow {
+                velocity: Vector::new(0.3, 0.0),
+                ramp: 1.0,
+            },
+            start: 0.5,
+        }));
+        let towed = body("skirt", tow);
+        assert_eq!(towed.reference_velocity(0.2), Vector::ZERO);
+        assert!((towed.reference_velocity(3.0) - Vector::new(0.3, 0.0)).length() < 1e-12);
+        let v = towed.reference_velocity(1.0);
+        assert!(v.x > 0.0 && v.x < 0.3 && v.y == 0.0, "{v:?}");
+        // Turning about (0, 0): the reference point, 1 m out along x, moves along y at
+        // ω · 1 m, ω = 2π/T times the stroke's amplitude in radians at the zero crossing.
+        let paddle = Paddle::from(RegularPaddle::from_stroke(0.2, 2.0).unwrap());
+        let turning = body(
+            "flap",
+            Motion::Prescribed(Box::new(Prescribed {
+                path: Path::Rotation {
+                    signal: paddle,
+                    pivot: Vector::ZERO,
+                },
+                start: 0.0,
+            })),
+        );
+        let t = 0.01;
+        let (pose, twist) = turning.rigid(t).unwrap();
+        let r = pose.apply(turning.reference);
+        let v = turning.reference_velocity(t);
+        let want = Vector::new(-twist.omega * r.y, twist.omega * r.x);
+        assert!(twist.omega.abs() > 0.01, "{}", twist.omega);
+        assert!((v - want).length() < 1e-12, "{v:?} {want:?}");
+        assert_eq!(
+            body("wall", Motion::Fixed).reference_velocity(1.0),
+            Vector::ZERO
+        );
     }
 
     #[test]
