@@ -7,7 +7,7 @@
 mod common;
 use common::{oilsph, scratch};
 
-const NAMES: [&str; 18] = [
+const NAMES: [&str; 19] = [
     "dam_break",
     "hydrostatic",
     "hysing_tc1",
@@ -16,6 +16,7 @@ const NAMES: [&str; 18] = [
     "still_water",
     "oil_layer",
     "oil_spreading",
+    "towed_boom",
     "kelvin_helmholtz",
     "poiseuille",
     "regular_waves_flat",

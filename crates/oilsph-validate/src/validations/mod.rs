@@ -16,6 +16,7 @@ pub mod poiseuille;
 pub mod rising_plume;
 pub mod static_drop;
 pub mod still_water;
+pub mod towed_boom;
 pub mod waves;
 
 use crate::Entry;
@@ -31,6 +32,7 @@ pub fn registry() -> Vec<Entry> {
         still_water::ENTRY,
         oil_layer::ENTRY,
         oil_spreading::ENTRY,
+        towed_boom::ENTRY,
         kelvin_helmholtz::ENTRY,
         poiseuille::ENTRY,
         waves::REGULAR,
