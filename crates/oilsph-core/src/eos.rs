@@ -62,7 +62,14 @@ impl Tait {
     /// Local sound speed c(ρ) = c0 (ρ/ρ0)^((γ−1)/2) (m/s).
     #[inline]
     pub fn sound_speed(&self, rho: Real) -> Real {
-        self.c0() * (rho / self.rho0).powf(0.5 * (self.gamma - 1.0))
+        let ratio = rho / self.rho0;
+        // γ = 7, the common case: (ρ/ρ0)³; powf here was 3% of a dam-break step.
+        let pow = if self.gamma == 7.0 {
+            ratio * ratio * ratio
+        } else {
+            ratio.powf(0.5 * (self.gamma - 1.0))
+        };
+        self.c0() * pow
     }
 }
 

@@ -647,8 +647,10 @@ impl Bodies {
     /// per body and per thin plate. Each particle is treated on its own, so the result does
     /// not depend on the thread count. Returns the number of corrections.
     pub fn keep_fluid_out(&mut self, p: &mut Particles) -> u64 {
-        // The wall segments where the walls are now, with their bodies.
-        let mut segments: Vec<(usize, Vector, Vector)> = Vec::new();
+        // The wall segments where the walls are now, with their bodies and bounding boxes
+        // (a step whose box misses a segment's box cannot cross it: the exact test is
+        // skipped, which is most of this pass's cost).
+        let mut segments: Vec<(usize, Vector, Vector, Vector, Vector)> = Vec::new();
         for (k, b) in self.list.iter().enumerate() {
             if b.kind != BodyKind::Wall {
                 continue;
@@ -657,7 +659,8 @@ impl Bodies {
             let now = |r0: Vector| b.state.position + angle.rotate(r0 - b.reference);
             for line in &b.outlines {
                 for w in line.windows(2) {
-                    segments.push((k, now(w[0]), now(w[1])));
+                    let (a, c) = (now(w[0]), now(w[1]));
+                    segments.push((k, a, c, a.min(c), a.max(c)));
                 }
             }
         }
@@ -698,8 +701,10 @@ impl Bodies {
                         *w -= out * into;
                     }
                 };
-                for &(b, a, c) in &segments {
-                    if crate::geometry::segments_intersect(r_before, *r, a, c) {
+                let (lo, hi) = (r_before.min(*r), r_before.max(*r));
+                for &(b, a, c, s_lo, s_hi) in &segments {
+                    let apart = hi.x < s_lo.x || lo.x > s_hi.x || hi.y < s_lo.y || lo.y > s_hi.y;
+                    if !apart && crate::geometry::segments_intersect(r_before, *r, a, c) {
                         let n = (c - a).normalize_or_zero().perp();
                         let out = if (r_before - a).dot(n) >= 0.0 { n } else { -n };
                         *r = r_before;
