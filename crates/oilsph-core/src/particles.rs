@@ -43,21 +43,18 @@ macro_rules! particle_fields {
             $($(#[doc = $doc])* pub $name: Vec<$ty>,)*
         }
 
-        /// Reusable buffers with the same fields as [`Particles`], used to reorder them
-        /// without allocating.
-        #[derive(Clone, Debug, Default)]
-        pub struct ParticleScratch {
-            $($name: Vec<$ty>,)*
-        }
-
         impl Particles {
-            /// Reorders every field so that new index `k` holds old particle `perm[k]`.
+            /// Reorders every field so that new index `k` holds old particle `perm[k]`. The
+            /// fields are reordered one after the other through one spare array per element
+            /// type ([`ParticleScratch`]): the reordered copy is written into the spare and
+            /// swapped in, and the old array becomes the spare for the next field of its type.
             pub fn reorder(&mut self, perm: &[u32], scratch: &mut ParticleScratch) {
                 $(
-                    scratch.$name.clear();
+                    let spare: &mut Vec<$ty> = ScratchOf::<$ty>::spare(scratch);
+                    spare.clear();
                     let src = &self.$name;
-                    scratch.$name.par_extend(perm.par_iter().map(|&k| src[k as usize]));
-                    std::mem::swap(&mut self.$name, &mut scratch.$name);
+                    spare.par_extend(perm.par_iter().map(|&k| src[k as usize]));
+                    std::mem::swap(&mut self.$name, spare);
                 )*
             }
 
@@ -71,9 +68,45 @@ macro_rules! particle_fields {
             pub fn reserve(&mut self, extra: usize) {
                 $(self.$name.reserve(extra);)*
             }
+
+            /// Gives back the room reserved beyond the particles in every field.
+            pub fn shrink_to_fit(&mut self) {
+                $(self.$name.shrink_to_fit();)*
+            }
         }
     };
 }
+
+/// Reusable arrays to reorder [`Particles`] without allocating: one spare array per element
+/// type, not per field, so that reordering costs the largest element (16 bytes per particle
+/// in 2D) rather than a second copy of every field (~120 bytes).
+#[derive(Clone, Debug, Default)]
+pub struct ParticleScratch {
+    vector: Vec<Vector>,
+    real: Vec<Real>,
+    byte: Vec<u8>,
+    kind: Vec<Kind>,
+    short: Vec<u16>,
+    word: Vec<u32>,
+}
+
+/// The spare array of [`ParticleScratch`] for elements of type `T`.
+trait ScratchOf<T> {
+    fn spare(&mut self) -> &mut Vec<T>;
+}
+
+macro_rules! scratch_of {
+    ($($ty:ty => $field:ident),*) => {$(
+        impl ScratchOf<$ty> for ParticleScratch {
+            #[inline]
+            fn spare(&mut self) -> &mut Vec<$ty> {
+                &mut self.$field
+            }
+        }
+    )*};
+}
+
+scratch_of!(Vector => vector, Real => real, u8 => byte, Kind => kind, u16 => short, u32 => word);
 
 particle_fields! {
     /// Position r (m).

@@ -16,7 +16,10 @@
 use crate::case::Case;
 use crate::math::{Real, Vector};
 use crate::particles::Particles;
-use std::collections::{BTreeMap, HashMap};
+
+/// Temporary arrays here are flat and sorted (no map of small vectors), so that setting up
+/// does not need more memory than the run: about 32 bytes per fluid particle, freed on
+/// return.
 
 /// Sets hydrostatic densities of the first `n_fluid` (fluid) particles and of the
 /// boundary particles after them. Returns a warning if the gravity direction prevents it.
@@ -31,26 +34,29 @@ pub fn initialise(p: &mut Particles, case: &Case, n_fluid: usize) -> Option<Stri
     };
     let dx = params.dx;
     let covered = |q: Vector| case.solids.iter().any(|s| s.solid.distance(q) < 0.5 * dx);
-    // Columns of fluid particles: (y, ρ0, index), sorted top to bottom.
-    let mut columns: BTreeMap<i64, Vec<(Real, Real, usize)>> = BTreeMap::new();
-    for i in 0..n_fluid {
-        let ix = (p.pos[i].x / dx).floor() as i64;
-        let rho0 = params.phases[p.phase[i] as usize].eos.rho0;
-        columns.entry(ix).or_default().push((p.pos[i].y, rho0, i));
-    }
-    for col in columns.values_mut() {
-        col.sort_by(|a, b| b.0.total_cmp(&a.0));
-        let (y_top, rho_top, _) = col[0];
+    // Columns of fluid particles: (column, y, ρ0, index), each column sorted top to bottom
+    // (a stable sort: particles at the same height keep their order).
+    let mut by_column: Vec<(i64, Real, Real, u32)> = (0..n_fluid)
+        .map(|i| {
+            let ix = (p.pos[i].x / dx).floor() as i64;
+            let rho0 = params.phases[p.phase[i] as usize].eos.rho0;
+            (ix, p.pos[i].y, rho0, i as u32)
+        })
+        .collect();
+    by_column.sort_by(|a, b| a.0.cmp(&b.0).then(b.1.total_cmp(&a.1)));
+    for col in by_column.chunk_by(|a, b| a.0 == b.0) {
+        let (_, y_top, rho_top, _) = col[0];
         let top = y_top + 0.5 * dx;
         let mut above = if top < case.still_level - 0.5 * dx
-            && covered(Vector::new(p.pos[col[0].2].x, y_top + dx))
+            && covered(Vector::new(p.pos[col[0].3 as usize].x, y_top + dx))
         {
             rho_top * (case.still_level - top)
         } else {
             0.0
         };
         let mut y_prev = y_top + dx;
-        for &(y, rho0, i) in col.iter() {
+        for &(_, y, rho0, i) in col {
+            let i = i as usize;
             // A gap of whole cells between this particle and the one above: a body.
             let gap = ((y_prev - y) / dx - 1.0).round().max(0.0);
             above += gap * rho0 * dx;
@@ -65,10 +71,16 @@ pub fn initialise(p: &mut Particles, case: &Case, n_fluid: usize) -> Option<Stri
     let layers = case.walls.iter().map(|w| w.layers).max().unwrap_or(1) as Real;
     let reach = (layers + 1.0) * dx + case.support();
     let cell = |q: Vector| ((q.x / dx).floor() as i64, (q.y / dx).floor() as i64);
-    let mut grid: HashMap<(i64, i64), Vec<usize>> = HashMap::new();
-    for i in 0..n_fluid {
-        grid.entry(cell(p.pos[i])).or_default().push(i);
-    }
+    drop(by_column);
+    // The fluid particles by cell of side dx: (cell, index), sorted.
+    let mut grid: Vec<((i64, i64), u32)> =
+        (0..n_fluid).map(|i| (cell(p.pos[i]), i as u32)).collect();
+    grid.sort_unstable();
+    let in_cell = |c: (i64, i64)| {
+        let a = grid.partition_point(|e| e.0 < c);
+        let b = a + grid[a..].partition_point(|e| e.0 == c);
+        &grid[a..b]
+    };
     let rings = (reach / dx).ceil() as i64;
     for i in n_fluid..p.len() {
         let pos = p.pos[i];
@@ -76,10 +88,8 @@ pub fn initialise(p: &mut Particles, case: &Case, n_fluid: usize) -> Option<Stri
         let mut best: Option<(Real, usize)> = None;
         for ox in -rings..=rings {
             for oy in -rings..=rings {
-                let Some(list) = grid.get(&(cx + ox, cy + oy)) else {
-                    continue;
-                };
-                for &j in list {
+                for &(_, j) in in_cell((cx + ox, cy + oy)) {
+                    let j = j as usize;
                     let d2 = p.pos[j].distance_squared(pos);
                     // Ties go to the lower index, so the result does not depend on the
                     // order the cells are visited in.

@@ -40,7 +40,11 @@ pub fn build(case: &Case) -> Result<Setup, CaseError> {
     let mut warnings = Vec::new();
     let lattice = fill_lattice(case)?;
     let fluid = remove_next_to_bodies(case, lattice)?;
+    // Room for all the particles at once (the footprint's counts are upper bounds), so
+    // that growing the arrays by doubling does not set the run's peak memory.
     let mut particles = Particles::default();
+    let footprint = case.footprint();
+    particles.reserve(fluid.len() + footprint.boundary.ceil() as usize);
     add_fluid(case, &fluid, &mut particles);
     let n_fluid = particles.len();
     let mut bodies = Bodies::default();
@@ -50,6 +54,7 @@ pub fn build(case: &Case) -> Result<Setup, CaseError> {
     for (k, solid) in case.solids.iter().enumerate() {
         add_solid(case, k, solid, &mut particles, &mut bodies)?;
     }
+    particles.shrink_to_fit();
     bodies.moorings = case.moorings.clone();
     bodies.joints = case.joints.clone();
     if case.spec.physics.hydrostatic_start {
@@ -90,7 +95,8 @@ fn fill_lattice(case: &Case) -> Result<Vec<(Vector, usize)>, CaseError> {
         .map(|d| (bb_max[d] / dx).ceil() as i64 + 1)
         .collect();
     // `Case::resolve` has bounded the lattice (`case::footprint`).
-    let mut pts = Vec::new();
+    // The footprint's count of fluid particles is an upper bound for the points kept.
+    let mut pts = Vec::with_capacity(case.footprint().fluid.ceil() as usize);
     let mut count = vec![0usize; case.regions.len()];
     for iy in imin[1]..imax[1] {
         for ix in imin[0]..imax[0] {
