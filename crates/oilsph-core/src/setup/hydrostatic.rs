@@ -17,12 +17,12 @@ use crate::case::Case;
 use crate::math::{Real, Vector};
 use crate::particles::Particles;
 
-/// Temporary arrays here are flat and sorted (no map of small vectors), so that setting up
-/// does not need more memory than the run: about 32 bytes per fluid particle, freed on
-/// return.
-
 /// Sets hydrostatic densities of the first `n_fluid` (fluid) particles and of the
 /// boundary particles after them. Returns a warning if the gravity direction prevents it.
+///
+/// Its temporary arrays are flat and sorted (no map of small vectors), so that setting up
+/// does not need more memory than the run: about 32 bytes per fluid particle, freed on
+/// return.
 pub fn initialise(p: &mut Particles, case: &Case, n_fluid: usize) -> Option<String> {
     let params = &case.params;
     let g = params.gravity;
