@@ -418,7 +418,7 @@ fn issue_16_a_locked_output_folder_is_refused_and_a_stale_lock_taken_over() {
 fn issue_16_a_case_too_large_for_memory_is_refused_before_allocating() {
     let case = case_path("dam_break_2d");
     let case = case.to_str().unwrap();
-    // 8.9e7 particles, ~60 GB: more than any CI machine has free.
+    // 8.9e7 particles, ~36 GB: more than any CI machine has free.
     let o = oilsph()
         .args(["check", case, "--dx", "1.5e-4"])
         .env("OILSPH_MEMORY_LIMIT", "4G")

@@ -6,9 +6,11 @@
 //! overflow them): a fluid region holds about its area over dx² lattice points (overlapping
 //! regions are counted twice), a wall about its length over dx per layer plus the corners, a
 //! solid body at most its bounding box, one dx larger on every side, over dx². The bytes are
-//! these counts times the costs below, measured with `oilsph bench` (413–521 bytes per
-//! particle over the shipped cases, `docs/performance.md`) and rounded up for the two-step
-//! integrators, the Antuono gradients and the output buffers.
+//! these counts times the costs below, measured with `oilsph bench` (208–275 bytes per
+//! particle from 10⁵ to 10⁷ particles over the dam break, the Hysing bubble, a wave flume
+//! with the Antuono gradients and Adami walls and the oil beach with a boom,
+//! `docs/performance.md`) and rounded up for the output buffers; the executable's share,
+//! which dominates below 10⁵ particles, is in the fixed bytes.
 //!
 //! [`Case::resolve`] refuses what no machine could hold ([`Footprint::check_limits`]: more
 //! particles or cells than the 32-bit indices address); the I/O layer compares
@@ -20,7 +22,7 @@ use crate::geometry::segments;
 use crate::math::Real;
 
 /// Bytes per particle (B): state, integrator copies, neighbour-sort buffers and scratch.
-pub const BYTES_PER_PARTICLE: u64 = 700;
+pub const BYTES_PER_PARTICLE: u64 = 400;
 /// Bytes per cell of the neighbour grid (B): its `u32` start index.
 pub const BYTES_PER_CELL: u64 = 4;
 /// Bytes per gauge (B): its position, name and the samples buffered between outputs.
@@ -307,6 +309,26 @@ mod tests {
         [time]
         end = 1.0
     "#;
+
+    /// The particles are reserved once from the footprint and the room beyond them given
+    /// back: no array holds more than it needs (doubling would leave up to twice).
+    #[test]
+    fn setup_leaves_no_spare_room_in_the_particle_arrays() {
+        let setup = crate::setup::build(&case(TANK)).unwrap();
+        let p = &setup.particles;
+        let n = p.len();
+        assert!(n > 1000);
+        for (name, cap) in [
+            ("pos", p.pos.capacity()),
+            ("vel", p.vel.capacity()),
+            ("rho", p.rho.capacity()),
+            ("home", p.home.capacity()),
+            ("id", p.id.capacity()),
+            ("rho_n", p.rho_n.capacity()),
+        ] {
+            assert_eq!(cap, n, "{name}: capacity {cap} for {n} particles");
+        }
+    }
 
     #[test]
     fn the_estimate_bounds_what_setup_builds() {
