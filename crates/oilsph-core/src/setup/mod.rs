@@ -38,12 +38,12 @@ pub struct Setup {
 /// Builds the particles and bodies of `case` at t = 0.
 pub fn build(case: &Case) -> Result<Setup, CaseError> {
     let mut warnings = Vec::new();
-    let lattice = fill_lattice(case)?;
+    let footprint = case.footprint();
+    let lattice = fill_lattice(case, footprint.fluid.ceil() as usize)?;
     let fluid = remove_next_to_bodies(case, lattice)?;
     // Room for all the particles at once (the footprint's counts are upper bounds), so
     // that growing the arrays by doubling does not set the run's peak memory.
     let mut particles = Particles::default();
-    let footprint = case.footprint();
     particles.reserve(fluid.len() + footprint.boundary.ceil() as usize);
     add_fluid(case, &fluid, &mut particles);
     let n_fluid = particles.len();
@@ -78,8 +78,9 @@ pub fn build(case: &Case) -> Result<Setup, CaseError> {
     })
 }
 
-/// The lattice points of the fluid regions, each with the index of its region.
-fn fill_lattice(case: &Case) -> Result<Vec<(Vector, usize)>, CaseError> {
+/// The lattice points of the fluid regions, each with the index of its region; `capacity`
+/// is an upper bound of their number (the footprint's fluid particles).
+fn fill_lattice(case: &Case, capacity: usize) -> Result<Vec<(Vector, usize)>, CaseError> {
     let dx = case.dx;
     let mut bb_min = Vector::splat(Real::INFINITY);
     let mut bb_max = Vector::splat(Real::NEG_INFINITY);
@@ -95,8 +96,7 @@ fn fill_lattice(case: &Case) -> Result<Vec<(Vector, usize)>, CaseError> {
         .map(|d| (bb_max[d] / dx).ceil() as i64 + 1)
         .collect();
     // `Case::resolve` has bounded the lattice (`case::footprint`).
-    // The footprint's count of fluid particles is an upper bound for the points kept.
-    let mut pts = Vec::with_capacity(case.footprint().fluid.ceil() as usize);
+    let mut pts = Vec::with_capacity(capacity);
     let mut count = vec![0usize; case.regions.len()];
     for iy in imin[1]..imax[1] {
         for ix in imin[0]..imax[0] {
