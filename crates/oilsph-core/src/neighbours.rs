@@ -247,6 +247,12 @@ impl CellGrid {
         &self.perm
     }
 
+    /// The cell of sorted particle `i`. Valid after [`CellGrid::sort`].
+    #[inline]
+    pub fn cell(&self, i: usize) -> u32 {
+        self.cell_of[i]
+    }
+
     /// The contiguous index ranges that hold every candidate neighbour of sorted particle
     /// `i` (itself included), each with the offset of i's image. Valid after
     /// [`CellGrid::sort`] and the reorder.
@@ -302,6 +308,29 @@ impl CellGrid {
             }
         }
         out
+    }
+}
+
+impl CellGrid {
+    /// The farthest, in sorted index, that a particle's last candidate lies beyond it:
+    /// the largest `end − i` over the particles i and their [`CellGrid::neighbour_ranges`]
+    /// (each range `start..end`). Every candidate j > i of particle i is below i + this.
+    /// Valid after [`CellGrid::sort`]; 0 without particles.
+    pub fn forward_span(&self) -> usize {
+        let ncells = self.cell_start.len() - 1;
+        (0..ncells)
+            .filter(|&c| self.cell_start[c + 1] > self.cell_start[c])
+            .map(|c| {
+                // The first particle of a cell is the farthest from the cell's common end.
+                let i = self.cell_start[c] as usize;
+                self.neighbour_ranges(i)
+                    .into_iter()
+                    .map(|r| r.range.end.saturating_sub(i))
+                    .max()
+                    .unwrap_or(0)
+            })
+            .max()
+            .unwrap_or(0)
     }
 }
 
@@ -394,6 +423,31 @@ mod tests {
             for i in 0..pos.len() {
                 prop_assert_eq!(&got[i], &want[i]);
             }
+        }
+    }
+
+    proptest! {
+        #![proptest_config(ProptestConfig::with_cases(64))]
+        #[test]
+        fn the_forward_span_is_the_farthest_candidate_beyond_a_particle(
+            pts in prop::collection::vec((0.0f64..3.0, 0.0f64..2.0), 1..300),
+            radius in 0.05f64..1.0,
+            periodic in any::<bool>(),
+        ) {
+            let pos: Vec<Vector> = pts.iter().map(|&(x, y)| Vector::new(x, y)).collect();
+            let (min, max) = (Vector::ZERO, Vector::new(3.0, 2.0));
+            let mut grid = if periodic {
+                CellGrid::new_periodic_x(min, max, radius).unwrap()
+            } else {
+                CellGrid::new(min, max, radius)
+            };
+            grid.sort(&pos);
+            let span = grid.forward_span();
+            let farthest = (0..pos.len())
+                .flat_map(|i| grid.neighbour_ranges(i).into_iter().map(move |r| r.range.end.saturating_sub(i)))
+                .max()
+                .unwrap();
+            prop_assert_eq!(span, farthest);
         }
     }
 

@@ -1,7 +1,7 @@
 //! The physics of weakly compressible SPH, one module per term.
 //!
 //! Each module opens with its equation and citation and provides the pair contribution as
-//! a small inline function; [`rates`] fuses all of them into one read-only neighbour loop.
+//! a small inline function; [`rates`] fuses all of them into one loop over the pairs.
 
 pub mod artificial_viscosity;
 pub mod continuity;

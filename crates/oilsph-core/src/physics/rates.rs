@@ -1,4 +1,4 @@
-//! The fused rate stage: one read-only, parallel pass over all particles that evaluates
+//! The fused rate stage: one parallel pass over the pairs of particles that evaluates
 //! every pair term of the continuity and momentum equations at once:
 //!
 //! dρ_i/dt = Σ_j m_j v_ij · ∇_i W_ij  [+ density diffusion]                      (continuity)
@@ -17,9 +17,10 @@
 //! that the same pair terms give them, which [`crate::bodies::Bodies::gather_loads`] sums
 //! into each body's force and moment.
 //!
-//! Each particle i gathers over its own neighbours and writes only its own outputs, so the
-//! result does not depend on the number of threads: sums run in the same (sorted) order
-//! whatever thread owns i. The stage also returns the maxima the time-step conditions need.
+//! Each pair is evaluated once, for both its particles (see [`compute`]), in blocks whose
+//! order of summation the particles and the grid alone decide, so the result does not
+//! depend on the number of threads. The stage also returns the maxima the time-step
+//! conditions need.
 
 use super::surface_tension::{self as st, capillary_stress};
 use super::{
@@ -30,7 +31,7 @@ use super::{
 use crate::bodies::ThinPlate;
 use crate::kernel::Kernel;
 use crate::math::{Real, Tensor, Vector};
-use crate::neighbours::CellGrid;
+use crate::neighbours::{CellGrid, Neighbourhood};
 use crate::particles::{Kind, Particles, NO_THIN};
 use rayon::prelude::*;
 
@@ -41,6 +42,9 @@ pub struct Rates {
     pub acc: Vec<Vector>,
     /// dρ/dt (kg/m³/s).
     pub drho: Vec<Real>,
+    /// With Morris' surface tension, the curvature κ summed over the pairs (1/m); empty
+    /// otherwise. Scratch of [`compute`].
+    curvature: Vec<Real>,
 }
 
 impl Rates {
@@ -119,8 +123,21 @@ fn hidden(thin: &[ThinPlate], a: u16, b: u16, ri: Vector, rj: Vector) -> bool {
         || (b != NO_THIN && b != a && thin[b as usize].hides(ri, rj))
 }
 
+/// The fewest particles in a block of the rate stage (see [`compute`]).
+const MIN_BLOCK: usize = 256;
+
 /// Evaluates all rates for particles sorted by `grid`. `p.press` must be current, and
 /// `pre` must hold what the case's terms need ([`PrePass`]).
+///
+/// **Each pair once.** Particle i visits only its candidates j > i and adds both sides of
+/// every pair term, its own to sums it keeps and j's to j's (Newton's third law: the pair
+/// terms are antisymmetric, or symmetric for dρ/dt, up to the factors m_j ↔ m_i). The
+/// sorted particles are cut into blocks of B indices, B at least the farthest such j from
+/// its i ([`CellGrid::forward_span`]), so that block b writes only into blocks b and b + 1:
+/// the even blocks run in parallel, then the odd ones. Every particle's sum is thus added
+/// up in one order that the particles and the grid alone decide, whatever the number of
+/// threads. Gravity, Morris' surface-tension force (which needs the summed curvature) and
+/// the maxima of the time-step conditions come in a last pass per particle.
 pub fn compute<K: Kernel>(
     kernel: &K,
     params: &SphParams,
@@ -131,33 +148,155 @@ pub fn compute<K: Kernel>(
 ) -> RateInfo {
     let n = p.len();
     out.resize(n);
+    let morris = params.surface_tension.as_ref().map(|s| s.model)
+        == Some(SurfaceTensionModel::Morris)
+        && !pre.normals.is_empty();
+    out.curvature.clear();
+    if morris {
+        out.curvature.resize(n, 0.0);
+    }
     out.acc
         .par_iter_mut()
         .zip(out.drho.par_iter_mut())
+        .with_min_len(4096)
+        .for_each(|(a, d)| {
+            *a = Vector::ZERO;
+            *d = 0.0;
+        });
+    let block = grid.forward_span().max(MIN_BLOCK);
+    let terms = Terms::of(kernel, params, &pre);
+    let mut max_visc: Real = 0.0;
+    for colour in 0..2 {
+        let first = (colour * block).min(n);
+        let span = 2 * block;
+        let chunks = (n - first).div_ceil(span);
+        let mut curvature: Vec<&mut [Real]> = if morris {
+            out.curvature[first..].chunks_mut(span).collect()
+        } else {
+            (0..chunks).map(|_| <&mut [Real]>::default()).collect()
+        };
+        let visc = out.acc[first..]
+            .par_chunks_mut(span)
+            .zip(out.drho[first..].par_chunks_mut(span))
+            .zip(curvature.par_iter_mut())
+            .enumerate()
+            .map(|(k, ((acc, drho), kappa))| {
+                let base = first + k * span;
+                let mut sums = BlockSums {
+                    base,
+                    acc,
+                    drho,
+                    kappa,
+                };
+                let mut max_visc: Real = 0.0;
+                // The particles of a cell share their neighbour ranges.
+                let mut cell = None;
+                for i in base..(base + block).min(n) {
+                    let c = grid.cell(i);
+                    let nb = match cell {
+                        Some((k, nb)) if k == c => nb,
+                        _ => {
+                            let nb = grid.neighbour_ranges(i);
+                            cell = Some((c, nb));
+                            nb
+                        }
+                    };
+                    if p.kind[i] == Kind::Fluid {
+                        fluid_pairs(&terms, nb, p, &pre, i, &mut sums, &mut max_visc);
+                    } else {
+                        boundary_pairs(&terms, nb, p, &pre, i, &mut sums, &mut max_visc);
+                    }
+                }
+                max_visc
+            })
+            .reduce(|| 0.0, Real::max);
+        max_visc = max_visc.max(visc);
+    }
+    let curvature = &out.curvature;
+    let sigma = params.surface_tension.as_ref().map_or(0.0, |s| s.sigma);
+    let info = out
+        .acc
+        .par_iter_mut()
         .enumerate()
-        .with_min_len(256)
-        .map(|(i, (acc, drho))| {
-            let (a, d, info) = if p.kind[i] == Kind::Fluid {
-                fluid_particle(kernel, params, grid, p, pre, i)
-            } else {
-                boundary_particle(kernel, params, grid, p, pre, i)
-            };
-            *acc = a;
-            *drho = d;
-            info
+        .with_min_len(1024)
+        .map(|(i, acc)| {
+            if p.kind[i] != Kind::Fluid {
+                return RateInfo::default();
+            }
+            let rho_i = p.rho[i];
+            if morris {
+                *acc += st::morris_acceleration(sigma, 1.0 / rho_i, curvature[i], pre.normals[i]);
+            }
+            *acc += params.gravity;
+            RateInfo {
+                max_acc: acc.length(),
+                max_visc: 0.0,
+                max_sound: params.phases[p.phase[i] as usize].eos.sound_speed(rho_i),
+            }
         })
-        .reduce(RateInfo::default, RateInfo::merge)
+        .reduce(RateInfo::default, RateInfo::merge);
+    RateInfo { max_visc, ..info }
 }
 
+/// The sums of one block's writes: particles `base..base + acc.len()`; `kappa` is empty
+/// without Morris' surface tension.
+struct BlockSums<'a> {
+    base: usize,
+    acc: &'a mut [Vector],
+    drho: &'a mut [Real],
+    kappa: &'a mut [Real],
+}
+
+/// What the pair terms need of the case, read once per stage.
+struct Terms<'k, 'p, K> {
+    kernel: &'k K,
+    params: &'p SphParams,
+    h: Real,
+    eta2: Real,
+    supp2: Real,
+    volume_form: bool,
+    interfaces: bool,
+    antuono: bool,
+    /// The surface-tension model, when its normals were computed.
+    tension: Option<SurfaceTensionModel>,
+    sigma: Real,
+    eps: Real,
+}
+
+impl<'k, 'p, K: Kernel> Terms<'k, 'p, K> {
+    fn of(kernel: &'k K, params: &'p SphParams, pre: &PrePass<'_>) -> Self {
+        let (sigma, tension) = match &params.surface_tension {
+            Some(s) if !pre.normals.is_empty() => (s.sigma, Some(s.model)),
+            _ => (0.0, None),
+        };
+        Self {
+            kernel,
+            params,
+            h: params.h,
+            eta2: params.eta2(),
+            supp2: kernel.support() * kernel.support(),
+            volume_form: params.continuity == ContinuityForm::Volume,
+            interfaces: !params.pairs.is_empty(),
+            antuono: params.diffusion == DiffusionModel::Antuono && !pre.grad_rho.is_empty(),
+            tension,
+            sigma,
+            eps: st::epsilon(params.h),
+        }
+    }
+}
+
+/// Fluid particle i's pairs with its candidates j > i (in `nb`, its neighbour ranges): both sides of every term, i's into
+/// its own sums (added to the block's at the end), j's into the block's.
 #[inline(always)]
-fn fluid_particle<K: Kernel>(
-    kernel: &K,
-    params: &SphParams,
-    grid: &CellGrid,
+fn fluid_pairs<K: Kernel>(
+    t: &Terms<'_, '_, K>,
+    nb: Neighbourhood,
     p: &Particles,
-    pre: PrePass<'_>,
+    pre: &PrePass<'_>,
     i: usize,
-) -> (Vector, Real, RateInfo) {
+    sums: &mut BlockSums<'_>,
+    max_visc: &mut Real,
+) {
     let PrePass {
         normals,
         unit,
@@ -165,119 +304,97 @@ fn fluid_particle<K: Kernel>(
         near_thin,
         thin,
         ..
-    } = pre;
-    let h = params.h;
-    let eta2 = params.eta2();
-    let supp2 = kernel.support() * kernel.support();
-    let ri = p.pos[i];
-    let vi = p.vel[i];
-    let rho_i = p.rho[i];
-    let inv_rho_i = 1.0 / rho_i;
-    let p_i = p.press[i];
+    } = *pre;
+    let params = t.params;
+    let (h, eta2, supp2) = (t.h, t.eta2, t.supp2);
+    let me = FluidSide::of(params, p, i);
+    let m_i = me.mass;
+    let vol_i = m_i * me.inv_rho;
     let phase_i = p.phase[i];
     let ph = &params.phases[phase_i as usize];
-    let mu_i = ph.mu;
-    let c_i = ph.c0;
     let alpha = params.alpha;
-    let laminar = params.laminar;
     let diffusion = params.diffusion;
-    let delta_h_c0 = params.delta * h * c_i;
+    let delta_h_c0 = params.delta * h * me.c0;
     let rho0_i = ph.eos.rho0;
-    let antuono = diffusion == DiffusionModel::Antuono && !grad_rho.is_empty();
-    let grad_i = if antuono { grad_rho[i] } else { Vector::ZERO };
-    let volume_form = params.continuity == ContinuityForm::Volume;
-    let interfaces = !params.pairs.is_empty();
+    let grad_i = if t.antuono { grad_rho[i] } else { Vector::ZERO };
     let hide_i = if near_thin.is_empty() {
         NO_THIN
     } else {
         near_thin[i]
     };
+    let (nhat_i, stress_i) = match t.tension {
+        Some(SurfaceTensionModel::Morris) => (unit[i], Tensor::ZERO),
+        Some(SurfaceTensionModel::HuAdams) => (
+            Vector::ZERO,
+            capillary_stress(t.sigma, normals[i], t.eps) * (me.inv_rho * me.inv_rho),
+        ),
+        None => (Vector::ZERO, Tensor::ZERO),
+    };
 
-    // Surface tension: this particle's normal, unit normal and Π_i/ρ_i².
-    let eps = st::epsilon(h);
-    let (sigma, model) = match &params.surface_tension {
-        Some(s) if !normals.is_empty() => (s.sigma, Some(s.model)),
-        _ => (0.0, None),
-    };
-    let n_i = if model.is_some() {
-        normals[i]
-    } else {
-        Vector::ZERO
-    };
-    let nhat_i = if model.is_some() {
-        unit[i]
-    } else {
-        Vector::ZERO
-    };
-    let stress_i = if model == Some(SurfaceTensionModel::HuAdams) {
-        capillary_stress(sigma, n_i, eps) * (inv_rho_i * inv_rho_i)
-    } else {
-        Tensor::ZERO
-    };
-    let mut kappa = 0.0;
-
-    let me = FluidSide {
-        r: ri,
-        v: vi,
-        press: p_i,
-        rho: rho_i,
-        inv_rho: inv_rho_i,
-        c0: c_i,
-        mu: mu_i,
-        volume_form,
-    };
     let mut acc = Vector::ZERO;
     let mut drho = 0.0;
-    let mut max_visc: Real = 0.0;
-    for nr in grid.neighbour_ranges(i) {
-        let ri = ri + nr.offset;
-        for j in nr.range {
+    let mut kappa = 0.0;
+    for nr in nb {
+        let ri = me.r + nr.offset;
+        for j in nr.range.start.max(i + 1)..nr.range.end {
             let dr = ri - p.pos[j];
             let r2 = dr.length_squared();
-            if r2 >= supp2 || j == i {
+            if r2 >= supp2 {
                 continue;
             }
-            let fluid_j = p.kind[j] == Kind::Fluid;
-            if !fluid_j {
-                wall_pair(
-                    kernel,
-                    params,
+            let k = j - sums.base;
+            if p.kind[j] != Kind::Fluid {
+                fluid_wall(
+                    t,
                     p,
-                    &pre,
+                    pre,
                     &me,
                     j,
                     dr,
                     r2,
-                    &mut acc,
-                    &mut drho,
-                    &mut max_visc,
+                    (&mut acc, &mut drho),
+                    (&mut sums.acc[k], &mut sums.drho[k]),
+                    max_visc,
                 );
                 continue;
             }
-            if hide_i != NO_THIN && hidden(thin, hide_i, near_thin[j], ri, p.pos[j]) {
+            let hide_j = if near_thin.is_empty() {
+                NO_THIN
+            } else {
+                near_thin[j]
+            };
+            if (hide_i != NO_THIN || hide_j != NO_THIN)
+                && hidden(thin, hide_i, hide_j, ri, p.pos[j])
+            {
                 continue;
             }
-            let r = r2.sqrt();
-            let f = kernel.f(r);
-            let dv = vi - p.vel[j];
+            let f = t.kernel.f(r2.sqrt());
+            let dv = me.v - p.vel[j];
             let vdotr = dv.dot(dr);
             let m_j = p.mass[j];
             let rho_j = p.rho[j];
-            let press_j = p.press[j];
             let inv_rho_j = 1.0 / rho_j;
+            let vol_j = m_j * inv_rho_j;
             let phase_j = p.phase[j];
             let pj = &params.phases[phase_j as usize];
 
-            drho += if volume_form {
-                continuity::pair(m_j * rho_i * inv_rho_j, vdotr, f)
+            // Continuity: symmetric, with m_j for i and m_i for j.
+            let (w_i, w_j) = if t.volume_form {
+                (m_j * me.rho * inv_rho_j, m_i * rho_j * me.inv_rho)
             } else {
-                continuity::pair(m_j, vdotr, f)
+                (m_j, m_i)
             };
+            drho += continuity::pair(w_i, vdotr, f);
+            let mut drho_j = continuity::pair(w_j, vdotr, f);
 
-            let mut scalar = pressure_gradient::pair_scalar(p_i, press_j, inv_rho_i, inv_rho_j);
-            if interfaces && phase_j != phase_i {
+            // Momentum: one scalar, symmetric in i and j, along r_ij.
+            let mut scalar =
+                pressure_gradient::pair_scalar(me.press, p.press[j], me.inv_rho, inv_rho_j);
+            if t.interfaces && phase_j != phase_i {
                 let coef = params.pair(phase_i, phase_j).interface_coef;
-                scalar += interface_pressure::pair_scalar(coef, p_i, press_j, inv_rho_i, inv_rho_j);
+                scalar += interface_pressure::pair_scalar(
+                    coef, me.press, p.press[j], me.inv_rho, inv_rho_j,
+                );
             }
             if alpha > 0.0 {
                 scalar += artificial_viscosity::pair_scalar(
@@ -286,73 +403,181 @@ fn fluid_particle<K: Kernel>(
                     vdotr,
                     r2,
                     eta2,
-                    0.5 * (c_i + pj.c0),
-                    0.5 * (rho_i + rho_j),
+                    0.5 * (me.c0 + pj.c0),
+                    0.5 * (me.rho + rho_j),
                 );
             }
-            match laminar {
+            let mut acc_j = Vector::ZERO;
+            match params.laminar {
                 LaminarModel::None => {}
                 LaminarModel::Morris => {
                     let s = laminar_viscosity::morris_scalar(
-                        m_j, mu_i, pj.mu, inv_rho_i, inv_rho_j, r2, f, eta2,
+                        1.0, me.mu, pj.mu, me.inv_rho, inv_rho_j, r2, f, eta2,
                     );
-                    acc += dv * s;
+                    acc += dv * (m_j * s);
+                    acc_j -= dv * (m_i * s);
                 }
                 LaminarModel::Cleary => {
                     scalar += laminar_viscosity::cleary_scalar(
-                        mu_i, pj.mu, inv_rho_i, inv_rho_j, vdotr, r2, eta2,
+                        me.mu, pj.mu, me.inv_rho, inv_rho_j, vdotr, r2, eta2,
                     );
                 }
             }
-            acc -= dr * (m_j * scalar * f);
-            let visc = (h * vdotr / (r2 + eta2)).abs();
-            max_visc = max_visc.max(visc);
+            let along = dr * (scalar * f);
+            acc -= along * m_j;
+            acc_j += along * m_i;
+            *max_visc = max_visc.max((h * vdotr / (r2 + eta2)).abs());
 
-            match model {
+            match t.tension {
                 Some(SurfaceTensionModel::Morris) if nhat_i != Vector::ZERO => {
-                    kappa += st::curvature_pair(nhat_i, unit[j], m_j * inv_rho_j, dr, f);
+                    let c = st::curvature_pair(nhat_i, unit[j], 1.0, dr, f);
+                    kappa += c * vol_j;
+                    sums.kappa[k] += c * vol_i;
                 }
                 Some(SurfaceTensionModel::HuAdams) => {
                     let n_j = normals[j];
-                    if stress_i != Tensor::ZERO || n_j.length_squared() > eps * eps {
-                        let stress_j = capillary_stress(sigma, n_j, eps) * (inv_rho_j * inv_rho_j);
-                        acc += st::stress_pair(m_j, stress_i, stress_j, dr, f);
+                    if stress_i != Tensor::ZERO || n_j.length_squared() > t.eps * t.eps {
+                        let stress_j =
+                            capillary_stress(t.sigma, n_j, t.eps) * (inv_rho_j * inv_rho_j);
+                        let s = st::stress_pair(1.0, stress_i, stress_j, dr, f);
+                        acc += s * m_j;
+                        acc_j -= s * m_i;
                     }
                 }
                 _ => {}
             }
 
+            // Density diffusion within a phase: ρ_i − ρ_j and r_ji are r_ij's negatives.
             if diffusion != DiffusionModel::None && phase_j == phase_i {
-                let mut drho_ji = rho_j - rho_i;
+                let mut drho_ji = rho_j - me.rho;
                 if diffusion == DiffusionModel::Fourtakas {
-                    drho_ji -=
-                        density_diffusion::hydrostatic_difference(rho0_i, params.gravity, dr, c_i);
+                    drho_ji -= density_diffusion::hydrostatic_difference(
+                        rho0_i,
+                        params.gravity,
+                        dr,
+                        me.c0,
+                    );
                 }
-                let vol_j = m_j * inv_rho_j;
-                drho += density_diffusion::pair(delta_h_c0, drho_ji, r2, f, eta2, vol_j);
-                if antuono {
-                    drho += density_diffusion::antuono_pair(
+                let mut d = density_diffusion::pair(delta_h_c0, drho_ji, r2, f, eta2, 1.0);
+                if t.antuono {
+                    d += density_diffusion::antuono_pair(
                         delta_h_c0,
                         grad_i,
                         grad_rho[j],
                         dr,
                         f,
-                        vol_j,
+                        1.0,
                     );
                 }
+                drho += d * vol_j;
+                drho_j -= d * vol_i;
             }
+            sums.acc[k] += acc_j;
+            sums.drho[k] += drho_j;
         }
     }
-    if model == Some(SurfaceTensionModel::Morris) {
-        acc += st::morris_acceleration(sigma, inv_rho_i, kappa, n_i);
+    let k = i - sums.base;
+    sums.acc[k] += acc;
+    sums.drho[k] += drho;
+    if !sums.kappa.is_empty() {
+        sums.kappa[k] += kappa;
     }
-    acc += params.gravity;
-    let info = RateInfo {
-        max_acc: acc.length(),
-        max_visc,
-        max_sound: ph.eos.sound_speed(rho_i),
-    };
-    (acc, drho, info)
+}
+
+/// Boundary particle i's pairs with its fluid candidates j > i (boundary pairs have no
+/// terms): see [`fluid_wall`].
+#[inline(always)]
+fn boundary_pairs<K: Kernel>(
+    t: &Terms<'_, '_, K>,
+    nb: Neighbourhood,
+    p: &Particles,
+    pre: &PrePass<'_>,
+    i: usize,
+    sums: &mut BlockSums<'_>,
+    max_visc: &mut Real,
+) {
+    let mut acc = Vector::ZERO;
+    let mut drho = 0.0;
+    for nr in nb {
+        let ri = p.pos[i] + nr.offset;
+        for j in nr.range.start.max(i + 1)..nr.range.end {
+            if p.kind[j] != Kind::Fluid {
+                continue;
+            }
+            let dr = ri - p.pos[j];
+            let r2 = dr.length_squared();
+            if r2 >= t.supp2 {
+                continue;
+            }
+            let k = j - sums.base;
+            let me = FluidSide::of(t.params, p, j);
+            fluid_wall(
+                t,
+                p,
+                pre,
+                &me,
+                i,
+                -dr,
+                r2,
+                (&mut sums.acc[k], &mut sums.drho[k]),
+                (&mut acc, &mut drho),
+                max_visc,
+            );
+        }
+    }
+    let k = i - sums.base;
+    sums.acc[k] += acc;
+    sums.drho[k] += drho;
+}
+
+/// A fluid particle `me` and boundary particle `b` at offset `dr` = r_me − r_b (m),
+/// |dr|² = `r2` < the support squared. The fluid gets [`wall_pair`]'s terms. The boundary
+/// particle gets, unless its body is [`BoundaryModel::Adami`] (its density then comes from
+/// the fluid before this stage, [`super::wall_extrapolation`]), the continuity term over
+/// this fluid neighbour in the case's form (in the volume form its relative compression is
+/// that of the fluid next to it, whatever that fluid's density, so with pressure-matched
+/// phases a wall pushes back on oil and water alike); and, when `pre.boundary_loads` asks
+/// for its body's load, minus m_me/m_b times what the fluid got from it (Newton's third
+/// law, gravity left out), which [`crate::bodies::Bodies::gather_loads`] sums.
+#[allow(clippy::too_many_arguments)]
+#[inline(always)]
+fn fluid_wall<K: Kernel>(
+    t: &Terms<'_, '_, K>,
+    p: &Particles,
+    pre: &PrePass<'_>,
+    me: &FluidSide,
+    b: usize,
+    dr: Vector,
+    r2: Real,
+    fluid: (&mut Vector, &mut Real),
+    boundary: (&mut Vector, &mut Real),
+    max_visc: &mut Real,
+) {
+    let params = t.params;
+    let f = t.kernel.f(r2.sqrt());
+    let (mut a, mut d) = (Vector::ZERO, 0.0);
+    wall_pair(
+        t.kernel, params, p, pre, me, b, dr, r2, f, &mut a, &mut d, max_visc,
+    );
+    *fluid.0 += a;
+    *fluid.1 += d;
+    let body = p.body[b];
+    if params.boundary_at(body) != BoundaryModel::Adami {
+        let m = if t.volume_form {
+            me.mass * p.rho[b] * me.inv_rho
+        } else {
+            me.mass
+        };
+        *boundary.1 += continuity::pair(m, (me.v - p.vel[b]).dot(dr), f);
+    }
+    if pre
+        .boundary_loads
+        .get(body as usize)
+        .copied()
+        .unwrap_or(false)
+    {
+        *boundary.0 -= a * (me.mass / p.mass[b]);
+    }
 }
 
 /// What a fluid particle brings to its pairs with boundary particles.
@@ -363,6 +588,7 @@ struct FluidSide {
     press: Real,
     rho: Real,
     inv_rho: Real,
+    mass: Real,
     c0: Real,
     mu: Real,
     volume_form: bool,
@@ -377,6 +603,7 @@ impl FluidSide {
             press: p.press[i],
             rho: p.rho[i],
             inv_rho: 1.0 / p.rho[i],
+            mass: p.mass[i],
             c0: ph.c0,
             mu: ph.mu,
             volume_form: params.continuity == ContinuityForm::Volume,
@@ -385,7 +612,8 @@ impl FluidSide {
 }
 
 /// The pair terms of a fluid particle `me` with boundary particle `j` at offset `dr` =
-/// r_me − r_j (m), |dr|² = `r2` < the support squared: continuity, pressure and (unless
+/// r_me − r_j (m), |dr|² = `r2` < the support squared, `f0` the kernel's F at that
+/// distance: continuity, pressure and (unless
 /// `j`'s body is free-slip) viscosity, added to `acc` (m/s²), `drho` (kg/m³/s) and
 /// `max_visc` (m/s). A particle of a thin plate is seen with the pressure of `me`'s side
 /// and, if it is the plate's row farthest from `me`, with the virtual rows behind it (see
@@ -403,6 +631,7 @@ fn wall_pair<K: Kernel>(
     j: usize,
     dr: Vector,
     r2: Real,
+    f0: Real,
     acc: &mut Vector,
     drho: &mut Real,
     max_visc: &mut Real,
@@ -451,7 +680,7 @@ fn wall_pair<K: Kernel>(
         if r2 >= supp2 {
             break;
         }
-        let f = kernel.f(r2.sqrt());
+        let f = if k == 0 { f0 } else { kernel.f(r2.sqrt()) };
         let vdotr = dv.dot(dr);
         *drho += if me.volume_form {
             continuity::pair(m_j * me.rho * inv_rho_j, vdotr, f)
@@ -498,73 +727,6 @@ fn wall_pair<K: Kernel>(
             *max_visc = max_visc.max((h * vdotr / (r2 + eta2)).abs());
         }
     }
-}
-
-/// A boundary particle: continuity over its fluid neighbours only, in the case's form. In
-/// the volume form its relative compression is that of the fluid next to it, whatever that
-/// fluid's density, so with pressure-matched phases (the same B) a wall pushes back on oil
-/// and water alike. A body with [`BoundaryModel::Adami`] has its density set from the fluid
-/// before this stage ([`super::wall_extrapolation`]) and not evolved: the rate is zero.
-///
-/// With `pre.boundary_loads` for its body, also the acceleration that the fluid gives the particle: for
-/// each fluid neighbour j, minus m_j/m_b times what [`wall_pair`] gives j from this
-/// particle, Newton's third law pair by pair (gravity left out).
-#[inline(always)]
-fn boundary_particle<K: Kernel>(
-    kernel: &K,
-    params: &SphParams,
-    grid: &CellGrid,
-    p: &Particles,
-    pre: PrePass<'_>,
-    i: usize,
-) -> (Vector, Real, RateInfo) {
-    let adami = params.boundary_at(p.body[i]) == BoundaryModel::Adami;
-    let loads = pre
-        .boundary_loads
-        .get(p.body[i] as usize)
-        .copied()
-        .unwrap_or(false);
-    if adami && !loads {
-        return (Vector::ZERO, 0.0, RateInfo::default());
-    }
-    let supp2 = kernel.support() * kernel.support();
-    let ri = p.pos[i];
-    let vi = p.vel[i];
-    let volume_form = params.continuity == ContinuityForm::Volume;
-    let rho_i = p.rho[i];
-    let mut drho = 0.0;
-    let mut acc = Vector::ZERO;
-    for nr in grid.neighbour_ranges(i) {
-        let ri = ri + nr.offset;
-        for j in nr.range {
-            if p.kind[j] != Kind::Fluid {
-                continue;
-            }
-            let dr = ri - p.pos[j];
-            let r2 = dr.length_squared();
-            if r2 >= supp2 {
-                continue;
-            }
-            if !adami {
-                let f = kernel.f(r2.sqrt());
-                let m = if volume_form {
-                    p.mass[j] * rho_i / p.rho[j]
-                } else {
-                    p.mass[j]
-                };
-                drho += continuity::pair(m, (vi - p.vel[j]).dot(dr), f);
-            }
-            if loads {
-                let me = FluidSide::of(params, p, j);
-                let (mut a, mut d, mut v) = (Vector::ZERO, 0.0, 0.0);
-                wall_pair(
-                    kernel, params, p, &pre, &me, i, -dr, r2, &mut a, &mut d, &mut v,
-                );
-                acc -= a * (p.mass[j] / p.mass[i]);
-            }
-        }
-    }
-    (acc, drho, RateInfo::default())
 }
 
 #[cfg(test)]
@@ -620,6 +782,269 @@ mod tests {
             laminar,
             phases: vec![phase("water", 1000.0, 1e-3), phase("oil", 800.0, 5e-2)],
             ..Default::default()
+        }
+    }
+
+    /// The rates summed directly: every particle over all others (O(N²), the minimum image
+    /// along x with a period), each pair from both sides, with the same pair terms as
+    /// [`compute`]. A reference for the half-stencil blocks' bookkeeping.
+    fn direct_rates(
+        kernel: &WendlandC2,
+        prm: &SphParams,
+        p: &Particles,
+        pre: PrePass<'_>,
+        period: Option<Real>,
+    ) -> (Vec<Vector>, Vec<Real>) {
+        let n = p.len();
+        let (mut acc, mut drho) = (vec![Vector::ZERO; n], vec![0.0; n]);
+        let supp2 = kernel.support() * kernel.support();
+        let (h, eta2) = (prm.h, prm.eta2());
+        let st = prm.surface_tension.as_ref();
+        let eps = st::epsilon(h);
+        for i in 0..n {
+            let mut kappa = 0.0;
+            for j in (0..n).filter(|&j| j != i) {
+                let mut dr = p.pos[i] - p.pos[j];
+                if let Some(l) = period {
+                    dr.x -= l * (dr.x / l).round();
+                }
+                let r2 = dr.length_squared();
+                if r2 >= supp2 {
+                    continue;
+                }
+                let f = kernel.f(r2.sqrt());
+                let (fi, fj) = (p.kind[i] == Kind::Fluid, p.kind[j] == Kind::Fluid);
+                if fi && !fj {
+                    let me = FluidSide::of(prm, p, i);
+                    let mut v = 0.0;
+                    wall_pair(
+                        kernel,
+                        prm,
+                        p,
+                        &pre,
+                        &me,
+                        j,
+                        dr,
+                        r2,
+                        f,
+                        &mut acc[i],
+                        &mut drho[i],
+                        &mut v,
+                    );
+                } else if !fi && fj {
+                    let me = FluidSide::of(prm, p, j);
+                    let (mut a, mut d, mut v) = (Vector::ZERO, 0.0, 0.0);
+                    wall_pair(
+                        kernel, prm, p, &pre, &me, i, -dr, r2, f, &mut a, &mut d, &mut v,
+                    );
+                    acc[i] -= a * (p.mass[j] / p.mass[i]);
+                    let m = if prm.continuity == ContinuityForm::Volume {
+                        p.mass[j] * p.rho[i] / p.rho[j]
+                    } else {
+                        p.mass[j]
+                    };
+                    drho[i] += continuity::pair(m, (p.vel[i] - p.vel[j]).dot(dr), f);
+                } else if fi && fj {
+                    let (pi, pj) = (p.phase[i], p.phase[j]);
+                    let (phi, phj) = (&prm.phases[pi as usize], &prm.phases[pj as usize]);
+                    let (ri, rj) = (1.0 / p.rho[i], 1.0 / p.rho[j]);
+                    let dv = p.vel[i] - p.vel[j];
+                    let vdotr = dv.dot(dr);
+                    let m_j = p.mass[j];
+                    let w = if prm.continuity == ContinuityForm::Volume {
+                        m_j * p.rho[i] * rj
+                    } else {
+                        m_j
+                    };
+                    drho[i] += continuity::pair(w, vdotr, f);
+                    let mut s = pressure_gradient::pair_scalar(p.press[i], p.press[j], ri, rj)
+                        + interface_pressure::pair_scalar(
+                            prm.pair(pi, pj).interface_coef,
+                            p.press[i],
+                            p.press[j],
+                            ri,
+                            rj,
+                        )
+                        + artificial_viscosity::pair_scalar(
+                            prm.alpha,
+                            h,
+                            vdotr,
+                            r2,
+                            eta2,
+                            0.5 * (phi.c0 + phj.c0),
+                            0.5 * (p.rho[i] + p.rho[j]),
+                        );
+                    match prm.laminar {
+                        LaminarModel::None => {}
+                        LaminarModel::Morris => {
+                            acc[i] += dv
+                                * laminar_viscosity::morris_scalar(
+                                    m_j, phi.mu, phj.mu, ri, rj, r2, f, eta2,
+                                )
+                        }
+                        LaminarModel::Cleary => {
+                            s += laminar_viscosity::cleary_scalar(
+                                phi.mu, phj.mu, ri, rj, vdotr, r2, eta2,
+                            )
+                        }
+                    }
+                    acc[i] -= dr * (m_j * s * f);
+                    match st.map(|s| s.model) {
+                        Some(SurfaceTensionModel::Morris) => {
+                            kappa += st::curvature_pair(pre.unit[i], pre.unit[j], m_j * rj, dr, f)
+                        }
+                        Some(SurfaceTensionModel::HuAdams) => {
+                            let sigma = st.unwrap().sigma;
+                            let si = capillary_stress(sigma, pre.normals[i], eps) * (ri * ri);
+                            let sj = capillary_stress(sigma, pre.normals[j], eps) * (rj * rj);
+                            acc[i] += st::stress_pair(m_j, si, sj, dr, f);
+                        }
+                        None => {}
+                    }
+                    if prm.diffusion != DiffusionModel::None && pi == pj {
+                        let dhc = prm.delta * h * phi.c0;
+                        let mut d = p.rho[j] - p.rho[i];
+                        if prm.diffusion == DiffusionModel::Fourtakas {
+                            d -= density_diffusion::hydrostatic_difference(
+                                phi.eos.rho0,
+                                prm.gravity,
+                                dr,
+                                phi.c0,
+                            );
+                        }
+                        drho[i] += density_diffusion::pair(dhc, d, r2, f, eta2, m_j * rj);
+                        if !pre.grad_rho.is_empty() {
+                            drho[i] += density_diffusion::antuono_pair(
+                                dhc,
+                                pre.grad_rho[i],
+                                pre.grad_rho[j],
+                                dr,
+                                f,
+                                m_j * rj,
+                            );
+                        }
+                    }
+                }
+            }
+            if p.kind[i] == Kind::Fluid {
+                if let Some(s) = st.filter(|s| s.model == SurfaceTensionModel::Morris) {
+                    acc[i] +=
+                        st::morris_acceleration(s.sigma, 1.0 / p.rho[i], kappa, pre.normals[i]);
+                }
+                acc[i] += prm.gravity;
+            }
+        }
+        (acc, drho)
+    }
+
+    /// The half-stencil blocks give every particle the sum over all its pairs: two phases
+    /// over a wall that gathers its load, in several blocks (2,000 particles), with and
+    /// without a period, for each model of the viscosity, the diffusion, the continuity
+    /// and the surface tension.
+    #[test]
+    fn each_pair_once_gives_the_direct_sums() {
+        use crate::physics::{surface_tension, PairParams, SurfaceTension};
+        let cases = [
+            (
+                LaminarModel::None,
+                DiffusionModel::Fourtakas,
+                ContinuityForm::Mass,
+                None,
+            ),
+            (
+                LaminarModel::Morris,
+                DiffusionModel::Molteni,
+                ContinuityForm::Volume,
+                Some(SurfaceTensionModel::HuAdams),
+            ),
+            (
+                LaminarModel::Cleary,
+                DiffusionModel::Antuono,
+                ContinuityForm::Volume,
+                Some(SurfaceTensionModel::Morris),
+            ),
+        ];
+        for periodic in [false, true] {
+            for &(laminar, diffusion, continuity, tension) in &cases {
+                let mut p = blob(40, 0.01, true);
+                for k in 0..44 {
+                    p.push(NewParticle {
+                        pos: Vector::new((k as Real - 2.0) * 0.01, -0.006),
+                        vel: Vector::new(0.3, 0.0),
+                        rho: 1000.0,
+                        mass: 0.1,
+                        phase: 0,
+                        kind: Kind::Boundary,
+                        body: 0,
+                    });
+                }
+                let mut prm = params(laminar, 0.05);
+                prm.gravity = Vector::new(0.0, -9.81);
+                prm.diffusion = diffusion;
+                prm.delta = 0.1;
+                prm.continuity = continuity;
+                let c = super::interface_pressure::coefficient(0.05, 1000.0, 800.0);
+                let q = PairParams { interface_coef: c };
+                prm.pairs = vec![PairParams::default(), q, q, PairParams::default()];
+                prm.surface_tension = tension.map(|model| SurfaceTension {
+                    model,
+                    sigma: 5.0,
+                    colour: vec![Some(1.0), Some(0.0)],
+                });
+                let kernel = WendlandC2::new(prm.h);
+                let (min, max) = (Vector::new(0.0, -0.05), Vector::new(0.4, 0.45));
+                let mut grid = if periodic {
+                    CellGrid::new_periodic_x(min, max, kernel.support()).unwrap()
+                } else {
+                    CellGrid::new(Vector::splat(-0.05), Vector::splat(0.45), kernel.support())
+                };
+                if periodic {
+                    for r in p.pos.iter_mut() {
+                        *r = grid.wrap(*r);
+                    }
+                }
+                let perm = grid.sort(&p.pos).to_vec();
+                p.reorder(&perm, &mut ParticleScratch::default());
+                update_pressure(&mut p, &prm);
+                let (mut normals, mut unit, mut grad) = (Vec::new(), Vec::new(), Vec::new());
+                if tension.is_some() {
+                    surface_tension::colour_normals(&kernel, &prm, &grid, &p, &mut normals);
+                    surface_tension::unit_normals(&normals, st::epsilon(prm.h), &mut unit);
+                }
+                if diffusion == DiffusionModel::Antuono {
+                    density_diffusion::renormalised_gradients(&kernel, &grid, &p, &mut grad);
+                }
+                let pre = PrePass {
+                    normals: &normals,
+                    unit: &unit,
+                    grad_rho: &grad,
+                    boundary_loads: &[true],
+                    ..Default::default()
+                };
+                assert!(grid.forward_span() < p.len() / 4, "several blocks");
+                let mut out = Rates::default();
+                compute(&kernel, &prm, &grid, &p, pre, &mut out);
+                let (acc, drho) = direct_rates(&kernel, &prm, &p, pre, periodic.then_some(0.4));
+                let scale_a = acc.iter().map(|a| a.length()).fold(0.0, Real::max);
+                let scale_d = drho.iter().map(|d| d.abs()).fold(0.0, Real::max);
+                assert!(scale_a > 1.0 && scale_d > 1.0, "forces and rates");
+                for i in 0..p.len() {
+                    let what =
+                        format!("{laminar:?} {diffusion:?} {tension:?} periodic {periodic}: {i}");
+                    assert!(
+                        (out.acc[i] - acc[i]).length() < 1e-11 * scale_a,
+                        "{what}: {} vs {}",
+                        out.acc[i],
+                        acc[i]
+                    );
+                    assert!(
+                        (out.drho[i] - drho[i]).abs() < 1e-11 * scale_d,
+                        "{what}: {} vs {}",
+                        out.drho[i],
+                        drho[i]
+                    );
+                }
+            }
         }
     }
 
