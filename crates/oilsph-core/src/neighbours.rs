@@ -311,7 +311,53 @@ impl CellGrid {
     }
 }
 
+/// The fewest particles in a block of [`CellGrid::pair_block`].
+const MIN_BLOCK: usize = 256;
+
 impl CellGrid {
+    /// The block size B for visiting each pair once: every candidate j > i of a particle
+    /// i of block b (indices bB … bB + B − 1) lies below (b + 2)B, so block b writes only
+    /// into blocks b and b + 1, and the even blocks can run in parallel, then the odd ones,
+    /// with every sum added up in an order the particles and the grid alone decide. At
+    /// least [`CellGrid::forward_span`]. See [`CellGrid::pairs_once`].
+    pub fn pair_block(&self) -> usize {
+        self.forward_span().max(MIN_BLOCK)
+    }
+
+    /// Visits the blocks of [`CellGrid::pair_block`] in two parallel passes, even blocks
+    /// then odd: `work(base, own, sums)` gets `sums` of particles `base..base + 2B` (fewer
+    /// at the end) and must write only there, visiting the pairs (i, j > i) of the
+    /// particles i in `own` (= base..base + B, or fewer). The results of `work` are
+    /// combined by `reduce`.
+    pub fn pairs_once<T, R>(
+        &self,
+        sums: &mut [T],
+        identity: impl Fn() -> R + Sync + Send,
+        reduce: impl Fn(R, R) -> R + Sync + Send,
+        work: impl Fn(usize, Range<usize>, &mut [T]) -> R + Sync + Send,
+    ) -> R
+    where
+        T: Send,
+        R: Send,
+    {
+        let n = sums.len();
+        let block = self.pair_block();
+        let mut total = identity();
+        for colour in 0..2 {
+            let first = (colour * block).min(n);
+            let r = sums[first..]
+                .par_chunks_mut(2 * block)
+                .enumerate()
+                .map(|(k, chunk)| {
+                    let base = first + 2 * k * block;
+                    work(base, base..(base + block).min(n), chunk)
+                })
+                .reduce(&identity, &reduce);
+            total = reduce(total, r);
+        }
+        total
+    }
+
     /// The farthest, in sorted index, that a particle's last candidate lies beyond it:
     /// the largest `end − i` over the particles i and their [`CellGrid::neighbour_ranges`]
     /// (each range `start..end`). Every candidate j > i of particle i is below i + this.

@@ -75,43 +75,74 @@ pub fn renormalised(m: Tensor, raw: Vector) -> Vector {
 }
 
 /// Fills `out` with ⟨∇ρ⟩_i (kg/m⁴) of every fluid particle, over its fluid neighbours of
-/// the same phase; zero for boundary particles. Read-only and per particle, so the result
-/// does not depend on the number of threads.
+/// the same phase; zero for boundary particles. Each pair is visited once
+/// ([`CellGrid::pairs_once`]): with ∇W = r_ij F, the pair adds ∇W ⊗ r_ji to both
+/// particles' `m` and ∇W (ρ_j − ρ_i) to both raw sums, each times the other's volume. The
+/// order of every sum does not depend on the number of threads.
 pub fn renormalised_gradients<K: Kernel>(
     kernel: &K,
     grid: &CellGrid,
     p: &Particles,
     out: &mut Vec<Vector>,
 ) {
-    out.clear();
+    let n = p.len();
     let supp2 = kernel.support() * kernel.support();
-    out.par_extend((0..p.len()).into_par_iter().with_min_len(256).map(|i| {
-        if p.kind[i] != Kind::Fluid {
-            return Vector::ZERO;
-        }
-        let (ri, rho_i, phase_i) = (p.pos[i], p.rho[i], p.phase[i]);
-        let mut m = Tensor::ZERO;
-        let mut raw = Vector::ZERO;
-        for nr in grid.neighbour_ranges(i) {
-            let ri = ri + nr.offset;
-            for j in nr.range {
-                if j == i || p.kind[j] != Kind::Fluid || p.phase[j] != phase_i {
+    let mut sums = vec![(Tensor::ZERO, Vector::ZERO); n];
+    grid.pairs_once(
+        &mut sums,
+        || (),
+        |_, _| (),
+        |base, own, sums| {
+            for i in own {
+                if p.kind[i] != Kind::Fluid {
                     continue;
                 }
-                let dr = ri - p.pos[j];
-                let r2 = dr.length_squared();
-                if r2 >= supp2 {
-                    continue;
+                let (rho_i, phase_i) = (p.rho[i], p.phase[i]);
+                let vol_i = p.mass[i] / rho_i;
+                let (mut m, mut raw) = (Tensor::ZERO, Vector::ZERO);
+                for nr in grid.neighbour_ranges(i) {
+                    let ri = p.pos[i] + nr.offset;
+                    for j in nr.range.start.max(i + 1)..nr.range.end {
+                        if p.kind[j] != Kind::Fluid || p.phase[j] != phase_i {
+                            continue;
+                        }
+                        let dr = ri - p.pos[j];
+                        let r2 = dr.length_squared();
+                        if r2 >= supp2 {
+                            continue;
+                        }
+                        let vol_j = p.mass[j] / p.rho[j];
+                        let grad_w = dr * kernel.f(r2.sqrt());
+                        // Column-major: ∇W ⊗ (r_j − r_i), so (t · a) = ∇W ((r_j − r_i)·a); the
+                        // same for j, whose ∇W and r_i − r_j both change sign.
+                        let t = Tensor::from_cols(grad_w * (-dr.x), grad_w * (-dr.y));
+                        let g = grad_w * (p.rho[j] - rho_i);
+                        m += t * vol_j;
+                        raw += g * vol_j;
+                        let s = &mut sums[j - base];
+                        s.0 += t * vol_i;
+                        s.1 += g * vol_i;
+                    }
                 }
-                let vol_j = p.mass[j] / p.rho[j];
-                let grad_w = dr * kernel.f(r2.sqrt());
-                // Column-major: m += ∇W ⊗ (r_j − r_i), so (m · a) = Σ ∇W ((r_j − r_i)·a) V.
-                m += Tensor::from_cols(grad_w * (-dr.x), grad_w * (-dr.y)) * vol_j;
-                raw += grad_w * ((p.rho[j] - rho_i) * vol_j);
+                let s = &mut sums[i - base];
+                s.0 += m;
+                s.1 += raw;
             }
-        }
-        renormalised(m, raw)
-    }));
+        },
+    );
+    out.clear();
+    out.par_extend(
+        sums.par_iter()
+            .zip(p.kind.par_iter())
+            .with_min_len(1024)
+            .map(|(&(m, raw), &kind)| {
+                if kind == Kind::Fluid {
+                    renormalised(m, raw)
+                } else {
+                    Vector::ZERO
+                }
+            }),
+    );
 }
 
 #[cfg(test)]

@@ -123,9 +123,6 @@ fn hidden(thin: &[ThinPlate], a: u16, b: u16, ri: Vector, rj: Vector) -> bool {
         || (b != NO_THIN && b != a && thin[b as usize].hides(ri, rj))
 }
 
-/// The fewest particles in a block of the rate stage (see [`compute`]).
-const MIN_BLOCK: usize = 256;
-
 /// Evaluates all rates for particles sorted by `grid`. `p.press` must be current, and
 /// `pre` must hold what the case's terms need ([`PrePass`]).
 ///
@@ -133,8 +130,9 @@ const MIN_BLOCK: usize = 256;
 /// every pair term, its own to sums it keeps and j's to j's (Newton's third law: the pair
 /// terms are antisymmetric, or symmetric for dρ/dt, up to the factors m_j ↔ m_i). The
 /// sorted particles are cut into blocks of B indices, B at least the farthest such j from
-/// its i ([`CellGrid::forward_span`]), so that block b writes only into blocks b and b + 1:
-/// the even blocks run in parallel, then the odd ones. Every particle's sum is thus added
+/// its i ([`CellGrid::pair_block`]), so that block b writes only into blocks b and b + 1:
+/// the even blocks run in parallel, then the odd ones (as [`CellGrid::pairs_once`], here
+/// over three arrays of sums). Every particle's sum is thus added
 /// up in one order that the particles and the grid alone decide, whatever the number of
 /// threads. Gravity, Morris' surface-tension force (which needs the summed curvature) and
 /// the maxima of the time-step conditions come in a last pass per particle.
@@ -163,7 +161,7 @@ pub fn compute<K: Kernel>(
             *a = Vector::ZERO;
             *d = 0.0;
         });
-    let block = grid.forward_span().max(MIN_BLOCK);
+    let block = grid.pair_block();
     let terms = Terms::of(kernel, params, &pre);
     let mut max_visc: Real = 0.0;
     for colour in 0..2 {

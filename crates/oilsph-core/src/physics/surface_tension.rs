@@ -102,7 +102,10 @@ pub fn stress_pair(m_j: Real, s_i: Tensor, s_j: Tensor, dr: Vector, f: Real) -> 
 }
 
 /// Computes the colour normal n_i of every particle into `out` (zero for boundary
-/// particles and phases without a colour). Particles must be sorted by `grid`.
+/// particles and phases without a colour). Particles must be sorted by `grid`. Each pair
+/// is visited once ([`CellGrid::pairs_once`]): its term is the same for both particles but
+/// for the other's volume (∇W and c_j − c_i both change sign), and the order of every sum
+/// does not depend on the number of threads.
 pub fn colour_normals<K: Kernel>(
     kernel: &K,
     params: &SphParams,
@@ -111,43 +114,52 @@ pub fn colour_normals<K: Kernel>(
     out: &mut Vec<Vector>,
 ) {
     out.clear();
+    out.resize(p.len(), Vector::ZERO);
     let Some(st) = &params.surface_tension else {
-        out.resize(p.len(), Vector::ZERO);
         return;
     };
     let supp2 = kernel.support() * kernel.support();
     let colour = &st.colour;
-    out.par_extend((0..p.len()).into_par_iter().with_min_len(256).map(|i| {
-        if p.kind[i] != Kind::Fluid {
-            return Vector::ZERO;
-        }
-        let Some(c_i) = colour[p.phase[i] as usize] else {
-            return Vector::ZERO;
-        };
-        let ri = p.pos[i];
-        let mut n = Vector::ZERO;
-        for nr in grid.neighbour_ranges(i) {
-            let ri = ri + nr.offset;
-            for j in nr.range {
-                if p.kind[j] != Kind::Fluid {
+    grid.pairs_once(
+        out,
+        || (),
+        |_, _| (),
+        |base, own, sums| {
+            for i in own {
+                if p.kind[i] != Kind::Fluid {
                     continue;
                 }
-                let Some(c_j) = colour[p.phase[j] as usize] else {
+                let Some(c_i) = colour[p.phase[i] as usize] else {
                     continue;
                 };
-                if c_j == c_i {
-                    continue;
+                let vol_i = p.mass[i] / p.rho[i];
+                let mut n = Vector::ZERO;
+                for nr in grid.neighbour_ranges(i) {
+                    let ri = p.pos[i] + nr.offset;
+                    for j in nr.range.start.max(i + 1)..nr.range.end {
+                        if p.kind[j] != Kind::Fluid {
+                            continue;
+                        }
+                        let Some(c_j) = colour[p.phase[j] as usize] else {
+                            continue;
+                        };
+                        if c_j == c_i {
+                            continue;
+                        }
+                        let dr = ri - p.pos[j];
+                        let r2 = dr.length_squared();
+                        if r2 >= supp2 {
+                            continue;
+                        }
+                        let f = kernel.f(r2.sqrt());
+                        n += normal_pair(p.mass[j] / p.rho[j], c_i, c_j, dr, f);
+                        sums[j - base] += normal_pair(vol_i, c_i, c_j, dr, f);
+                    }
                 }
-                let dr = ri - p.pos[j];
-                let r2 = dr.length_squared();
-                if r2 >= supp2 {
-                    continue;
-                }
-                n += normal_pair(p.mass[j] / p.rho[j], c_i, c_j, dr, kernel.f(r2.sqrt()));
+                sums[i - base] += n;
             }
-        }
-        n
-    }));
+        },
+    );
 }
 
 /// The unit normals n̂_i of `n` (zero where |n_i| ≤ ε) into `out`, once per evaluation so
