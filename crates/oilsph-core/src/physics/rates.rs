@@ -283,8 +283,9 @@ impl<'k, 'p, K: Kernel> Terms<'k, 'p, K> {
     }
 }
 
-/// Fluid particle i's pairs with its candidates j > i (in `nb`, its neighbour ranges): both sides of every term, i's into
-/// its own sums (added to the block's at the end), j's into the block's.
+/// Fluid particle i's pairs with its candidates j > i (in `nb`, its neighbour ranges):
+/// both sides of every term, i's into its own sums (added to the block's at the end), j's
+/// into the block's.
 #[inline(always)]
 fn fluid_pairs<K: Kernel>(
     t: &Terms<'_, '_, K>,
