@@ -195,11 +195,11 @@ impl CellGrid {
         for d in 0..DIM {
             let rel_d = rel[d] * self.inv_cell[d];
             // Clamped: particles outside the domain are caught by the stability check.
-            let v = rel_d.floor();
-            c[d] = if v.is_nan() || v < 0.0 {
+            // Truncation is the floor for rel_d ≥ 0 (and `floor` is a call without SSE4.1).
+            c[d] = if rel_d.is_nan() || rel_d < 0.0 {
                 0
             } else {
-                (v as usize).min(self.dims[d] - 1)
+                (rel_d as usize).min(self.dims[d] - 1)
             };
         }
         c

@@ -335,14 +335,27 @@ fn fluid_pairs<K: Kernel>(
     let mut kappa = 0.0;
     for nr in nb {
         let ri = me.r + nr.offset;
-        for j in nr.range.start.max(i + 1)..nr.range.end {
-            let dr = ri - p.pos[j];
+        let (lo, hi) = (nr.range.start.max(i + 1), nr.range.end);
+        if lo >= hi {
+            continue;
+        }
+        // The range's slices, all of one length: indexed by jj = j − lo without checks.
+        let (pos, vel, kind) = (&p.pos[lo..hi], &p.vel[lo..hi], &p.kind[lo..hi]);
+        let (mass, rho, press) = (&p.mass[lo..hi], &p.rho[lo..hi], &p.press[lo..hi]);
+        let phase = &p.phase[lo..hi];
+        let (s_acc, s_drho) = (
+            &mut sums.acc[lo - sums.base..hi - sums.base],
+            &mut sums.drho[lo - sums.base..hi - sums.base],
+        );
+        for jj in 0..pos.len() {
+            let j = lo + jj;
+            let dr = ri - pos[jj];
             let r2 = dr.length_squared();
             if r2 >= supp2 {
                 continue;
             }
             let k = j - sums.base;
-            if p.kind[j] != Kind::Fluid {
+            if kind[jj] != Kind::Fluid {
                 fluid_wall(
                     t,
                     p,
@@ -352,7 +365,7 @@ fn fluid_pairs<K: Kernel>(
                     dr,
                     r2,
                     (&mut acc, &mut drho),
-                    (&mut sums.acc[k], &mut sums.drho[k]),
+                    (&mut s_acc[jj], &mut s_drho[jj]),
                     max_visc,
                 );
                 continue;
@@ -363,18 +376,18 @@ fn fluid_pairs<K: Kernel>(
                 near_thin[j]
             };
             if (hide_i != NO_THIN || hide_j != NO_THIN)
-                && hidden(thin, hide_i, hide_j, ri, p.pos[j])
+                && hidden(thin, hide_i, hide_j, ri, pos[jj])
             {
                 continue;
             }
             let f = t.kernel.f(r2.sqrt());
-            let dv = me.v - p.vel[j];
+            let dv = me.v - vel[jj];
             let vdotr = dv.dot(dr);
-            let m_j = p.mass[j];
-            let rho_j = p.rho[j];
+            let m_j = mass[jj];
+            let rho_j = rho[jj];
             let inv_rho_j = 1.0 / rho_j;
             let vol_j = m_j * inv_rho_j;
-            let phase_j = p.phase[j];
+            let phase_j = phase[jj];
             let pj = &params.phases[phase_j as usize];
 
             // Continuity: symmetric, with m_j for i and m_i for j.
@@ -388,11 +401,11 @@ fn fluid_pairs<K: Kernel>(
 
             // Momentum: one scalar, symmetric in i and j, along r_ij.
             let mut scalar =
-                pressure_gradient::pair_scalar(me.press, p.press[j], me.inv_rho, inv_rho_j);
+                pressure_gradient::pair_scalar(me.press, press[jj], me.inv_rho, inv_rho_j);
             if t.interfaces && phase_j != phase_i {
                 let coef = params.pair(phase_i, phase_j).interface_coef;
                 scalar += interface_pressure::pair_scalar(
-                    coef, me.press, p.press[j], me.inv_rho, inv_rho_j,
+                    coef, me.press, press[jj], me.inv_rho, inv_rho_j,
                 );
             }
             if alpha > 0.0 {
@@ -471,8 +484,8 @@ fn fluid_pairs<K: Kernel>(
                 drho += d * vol_j;
                 drho_j -= d * vol_i;
             }
-            sums.acc[k] += acc_j;
-            sums.drho[k] += drho_j;
+            s_acc[jj] += acc_j;
+            s_drho[jj] += drho_j;
         }
     }
     let k = i - sums.base;
@@ -499,16 +512,25 @@ fn boundary_pairs<K: Kernel>(
     let mut drho = 0.0;
     for nr in nb {
         let ri = p.pos[i] + nr.offset;
-        for j in nr.range.start.max(i + 1)..nr.range.end {
-            if p.kind[j] != Kind::Fluid {
+        let (lo, hi) = (nr.range.start.max(i + 1), nr.range.end);
+        if lo >= hi {
+            continue;
+        }
+        let (pos, kind) = (&p.pos[lo..hi], &p.kind[lo..hi]);
+        let (s_acc, s_drho) = (
+            &mut sums.acc[lo - sums.base..hi - sums.base],
+            &mut sums.drho[lo - sums.base..hi - sums.base],
+        );
+        for jj in 0..pos.len() {
+            if kind[jj] != Kind::Fluid {
                 continue;
             }
-            let dr = ri - p.pos[j];
+            let dr = ri - pos[jj];
             let r2 = dr.length_squared();
             if r2 >= t.supp2 {
                 continue;
             }
-            let k = j - sums.base;
+            let j = lo + jj;
             let me = FluidSide::of(t.params, p, j);
             fluid_wall(
                 t,
@@ -518,7 +540,7 @@ fn boundary_pairs<K: Kernel>(
                 i,
                 -dr,
                 r2,
-                (&mut sums.acc[k], &mut sums.drho[k]),
+                (&mut s_acc[jj], &mut s_drho[jj]),
                 (&mut acc, &mut drho),
                 max_visc,
             );
