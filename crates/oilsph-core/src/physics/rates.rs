@@ -163,6 +163,7 @@ pub fn compute<K: Kernel>(
         });
     let block = grid.pair_block();
     let terms = Terms::of(kernel, params, &pre);
+    let plain = terms.plain(&pre);
     let mut max_visc: Real = 0.0;
     for colour in 0..2 {
         let first = (colour * block).min(n);
@@ -200,7 +201,27 @@ pub fn compute<K: Kernel>(
                         }
                     };
                     if p.kind[i] == Kind::Fluid {
-                        fluid_pairs(&terms, nb, p, &pre, i, &mut sums, &mut max_visc);
+                        if plain {
+                            fluid_pairs::<K, false>(
+                                &terms,
+                                nb,
+                                p,
+                                &pre,
+                                i,
+                                &mut sums,
+                                &mut max_visc,
+                            );
+                        } else {
+                            fluid_pairs::<K, true>(
+                                &terms,
+                                nb,
+                                p,
+                                &pre,
+                                i,
+                                &mut sums,
+                                &mut max_visc,
+                            );
+                        }
                     } else {
                         boundary_pairs(&terms, nb, p, &pre, i, &mut sums, &mut max_visc);
                     }
@@ -262,6 +283,19 @@ struct Terms<'k, 'p, K> {
 }
 
 impl<'k, 'p, K: Kernel> Terms<'k, 'p, K> {
+    /// True when the fluid pairs need none of the terms beyond pressure, artificial
+    /// viscosity and density diffusion without Antuono's gradients (one phase or no
+    /// interface term, no surface tension, no laminar viscosity, no thin plate): the pair
+    /// loop is then compiled without them ([`fluid_pairs`]'s `FULL`), which keeps its
+    /// working values in registers.
+    fn plain(&self, pre: &PrePass<'_>) -> bool {
+        !self.interfaces
+            && self.tension.is_none()
+            && !self.antuono
+            && self.params.laminar == LaminarModel::None
+            && pre.near_thin.is_empty()
+    }
+
     fn of(kernel: &'k K, params: &'p SphParams, pre: &PrePass<'_>) -> Self {
         let (sigma, tension) = match &params.surface_tension {
             Some(s) if !pre.normals.is_empty() => (s.sigma, Some(s.model)),
@@ -285,9 +319,10 @@ impl<'k, 'p, K: Kernel> Terms<'k, 'p, K> {
 
 /// Fluid particle i's pairs with its candidates j > i (in `nb`, its neighbour ranges):
 /// both sides of every term, i's into its own sums (added to the block's at the end), j's
-/// into the block's.
+/// into the block's. With `FULL` false, only for [`Terms::plain`] cases: the terms it
+/// excludes are then compiled out (the same sums, bit for bit).
 #[inline(always)]
-fn fluid_pairs<K: Kernel>(
+fn fluid_pairs<K: Kernel, const FULL: bool>(
     t: &Terms<'_, '_, K>,
     nb: Neighbourhood,
     p: &Particles,
@@ -306,6 +341,13 @@ fn fluid_pairs<K: Kernel>(
     } = *pre;
     let params = t.params;
     let (h, eta2, supp2) = (t.h, t.eta2, t.supp2);
+    // Off by construction without FULL ([`Terms::plain`]).
+    let (interfaces, tension, antuono, laminar) = if FULL {
+        (t.interfaces, t.tension, t.antuono, params.laminar)
+    } else {
+        (false, None, false, LaminarModel::None)
+    };
+    let near_thin = if FULL { near_thin } else { &[] };
     let me = FluidSide::of(params, p, i);
     let m_i = me.mass;
     let vol_i = m_i * me.inv_rho;
@@ -315,13 +357,13 @@ fn fluid_pairs<K: Kernel>(
     let diffusion = params.diffusion;
     let delta_h_c0 = params.delta * h * me.c0;
     let rho0_i = ph.eos.rho0;
-    let grad_i = if t.antuono { grad_rho[i] } else { Vector::ZERO };
+    let grad_i = if antuono { grad_rho[i] } else { Vector::ZERO };
     let hide_i = if near_thin.is_empty() {
         NO_THIN
     } else {
         near_thin[i]
     };
-    let (nhat_i, stress_i) = match t.tension {
+    let (nhat_i, stress_i) = match tension {
         Some(SurfaceTensionModel::Morris) => (unit[i], Tensor::ZERO),
         Some(SurfaceTensionModel::HuAdams) => (
             Vector::ZERO,
@@ -375,8 +417,7 @@ fn fluid_pairs<K: Kernel>(
             } else {
                 near_thin[j]
             };
-            if (hide_i != NO_THIN || hide_j != NO_THIN)
-                && hidden(thin, hide_i, hide_j, ri, pos[jj])
+            if (hide_i != NO_THIN || hide_j != NO_THIN) && hidden(thin, hide_i, hide_j, ri, pos[jj])
             {
                 continue;
             }
@@ -402,7 +443,7 @@ fn fluid_pairs<K: Kernel>(
             // Momentum: one scalar, symmetric in i and j, along r_ij.
             let mut scalar =
                 pressure_gradient::pair_scalar(me.press, press[jj], me.inv_rho, inv_rho_j);
-            if t.interfaces && phase_j != phase_i {
+            if interfaces && phase_j != phase_i {
                 let coef = params.pair(phase_i, phase_j).interface_coef;
                 scalar += interface_pressure::pair_scalar(
                     coef, me.press, press[jj], me.inv_rho, inv_rho_j,
@@ -420,7 +461,7 @@ fn fluid_pairs<K: Kernel>(
                 );
             }
             let mut acc_j = Vector::ZERO;
-            match params.laminar {
+            match laminar {
                 LaminarModel::None => {}
                 LaminarModel::Morris => {
                     let s = laminar_viscosity::morris_scalar(
@@ -440,7 +481,7 @@ fn fluid_pairs<K: Kernel>(
             acc_j += along * m_i;
             *max_visc = max_visc.max((h * vdotr / (r2 + eta2)).abs());
 
-            match t.tension {
+            match tension {
                 Some(SurfaceTensionModel::Morris) if nhat_i != Vector::ZERO => {
                     let c = st::curvature_pair(nhat_i, unit[j], 1.0, dr, f);
                     kappa += c * vol_j;
@@ -471,7 +512,7 @@ fn fluid_pairs<K: Kernel>(
                     );
                 }
                 let mut d = density_diffusion::pair(delta_h_c0, drho_ji, r2, f, eta2, 1.0);
-                if t.antuono {
+                if antuono {
                     d += density_diffusion::antuono_pair(
                         delta_h_c0,
                         grad_i,
@@ -965,29 +1006,48 @@ mod tests {
     #[test]
     fn each_pair_once_gives_the_direct_sums() {
         use crate::physics::{surface_tension, PairParams, SurfaceTension};
+        // The last element: one phase without an interface term, the loop compiled
+        // without the terms beyond pressure, viscosity and diffusion (`Terms::plain`).
         let cases = [
             (
                 LaminarModel::None,
                 DiffusionModel::Fourtakas,
                 ContinuityForm::Mass,
                 None,
+                false,
+            ),
+            (
+                LaminarModel::None,
+                DiffusionModel::Fourtakas,
+                ContinuityForm::Mass,
+                None,
+                true,
+            ),
+            (
+                LaminarModel::None,
+                DiffusionModel::Molteni,
+                ContinuityForm::Volume,
+                None,
+                true,
             ),
             (
                 LaminarModel::Morris,
                 DiffusionModel::Molteni,
                 ContinuityForm::Volume,
                 Some(SurfaceTensionModel::HuAdams),
+                false,
             ),
             (
                 LaminarModel::Cleary,
                 DiffusionModel::Antuono,
                 ContinuityForm::Volume,
                 Some(SurfaceTensionModel::Morris),
+                false,
             ),
         ];
         for periodic in [false, true] {
-            for &(laminar, diffusion, continuity, tension) in &cases {
-                let mut p = blob(40, 0.01, true);
+            for &(laminar, diffusion, continuity, tension, one_phase) in &cases {
+                let mut p = blob(40, 0.01, !one_phase);
                 for k in 0..44 {
                     p.push(NewParticle {
                         pos: Vector::new((k as Real - 2.0) * 0.01, -0.006),
@@ -1006,7 +1066,11 @@ mod tests {
                 prm.continuity = continuity;
                 let c = super::interface_pressure::coefficient(0.05, 1000.0, 800.0);
                 let q = PairParams { interface_coef: c };
-                prm.pairs = vec![PairParams::default(), q, q, PairParams::default()];
+                prm.pairs = if one_phase {
+                    Vec::new()
+                } else {
+                    vec![PairParams::default(), q, q, PairParams::default()]
+                };
                 prm.surface_tension = tension.map(|model| SurfaceTension {
                     model,
                     sigma: 5.0,
@@ -1043,6 +1107,7 @@ mod tests {
                     ..Default::default()
                 };
                 assert!(grid.forward_span() < p.len() / 4, "several blocks");
+                assert_eq!(Terms::of(&kernel, &prm, &pre).plain(&pre), one_phase);
                 let mut out = Rates::default();
                 compute(&kernel, &prm, &grid, &p, pre, &mut out);
                 let (acc, drho) = direct_rates(&kernel, &prm, &p, pre, periodic.then_some(0.4));
