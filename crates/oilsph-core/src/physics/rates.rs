@@ -657,6 +657,7 @@ struct FluidSide {
 }
 
 impl FluidSide {
+    #[inline(always)]
     fn of(params: &SphParams, p: &Particles, i: usize) -> Self {
         let ph = &params.phases[p.phase[i] as usize];
         Self {
