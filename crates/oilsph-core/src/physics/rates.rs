@@ -200,30 +200,13 @@ pub fn compute<K: Kernel>(
                             nb
                         }
                     };
-                    if p.kind[i] == Kind::Fluid {
-                        if plain {
-                            fluid_pairs::<K, false>(
-                                &terms,
-                                nb,
-                                p,
-                                &pre,
-                                i,
-                                &mut sums,
-                                &mut max_visc,
-                            );
-                        } else {
-                            fluid_pairs::<K, true>(
-                                &terms,
-                                nb,
-                                p,
-                                &pre,
-                                i,
-                                &mut sums,
-                                &mut max_visc,
-                            );
-                        }
+                    let (t, pr, mv) = (&terms, &pre, &mut max_visc);
+                    if p.kind[i] != Kind::Fluid {
+                        boundary_pairs(t, nb, p, pr, i, &mut sums, mv);
+                    } else if plain {
+                        fluid_pairs::<K, false>(t, nb, p, pr, i, &mut sums, mv);
                     } else {
-                        boundary_pairs(&terms, nb, p, &pre, i, &mut sums, &mut max_visc);
+                        fluid_pairs::<K, true>(t, nb, p, pr, i, &mut sums, mv);
                     }
                 }
                 max_visc
