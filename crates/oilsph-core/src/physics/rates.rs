@@ -379,7 +379,6 @@ fn fluid_pairs<K: Kernel, const FULL: bool>(
             if r2 >= supp2 {
                 continue;
             }
-            let k = j - sums.base;
             if kind[jj] != Kind::Fluid {
                 fluid_wall(
                     t,
@@ -468,7 +467,7 @@ fn fluid_pairs<K: Kernel, const FULL: bool>(
                 Some(SurfaceTensionModel::Morris) if nhat_i != Vector::ZERO => {
                     let c = st::curvature_pair(nhat_i, unit[j], 1.0, dr, f);
                     kappa += c * vol_j;
-                    sums.kappa[k] += c * vol_i;
+                    sums.kappa[j - sums.base] += c * vol_i;
                 }
                 Some(SurfaceTensionModel::HuAdams) => {
                     let n_j = normals[j];
