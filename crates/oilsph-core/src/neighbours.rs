@@ -43,6 +43,12 @@ pub struct Neighbourhood {
     len: usize,
 }
 
+impl Default for Neighbourhood {
+    fn default() -> Self {
+        Self::EMPTY
+    }
+}
+
 impl Neighbourhood {
     const EMPTY: Self = Self {
         bounds: [(0, 0); MAX_RANGES],
@@ -90,6 +96,40 @@ impl IntoIterator for Neighbourhood {
     #[inline(always)]
     fn into_iter(self) -> NeighbourRanges {
         NeighbourRanges { of: self, next: 0 }
+    }
+}
+
+/// The ranges of a borrowed [`Neighbourhood`], in order (its bounds are not copied).
+#[derive(Clone, Debug)]
+pub struct NeighbourRangesRef<'a> {
+    of: &'a Neighbourhood,
+    next: usize,
+}
+
+impl Iterator for NeighbourRangesRef<'_> {
+    type Item = NeighbourRange;
+    #[inline(always)]
+    fn next(&mut self) -> Option<NeighbourRange> {
+        let k = self.next;
+        let (&(a, b), &offset_x) = self.of.bounds[..self.of.len]
+            .get(k)
+            .zip(self.of.offset_x.get(k))?;
+        self.next += 1;
+        let mut offset = Vector::ZERO;
+        offset.x = offset_x;
+        Some(NeighbourRange {
+            range: a as usize..b as usize,
+            offset,
+        })
+    }
+}
+
+impl<'a> IntoIterator for &'a Neighbourhood {
+    type Item = NeighbourRange;
+    type IntoIter = NeighbourRangesRef<'a>;
+    #[inline(always)]
+    fn into_iter(self) -> NeighbourRangesRef<'a> {
+        NeighbourRangesRef { of: self, next: 0 }
     }
 }
 
@@ -258,12 +298,30 @@ impl CellGrid {
     /// [`CellGrid::sort`] and the reorder.
     #[inline]
     pub fn neighbour_ranges(&self, i: usize) -> Neighbourhood {
-        let mut c = self.cell_of[i] as usize;
+        self.ranges_from_row(i, 0)
+    }
+
+    /// The ranges of [`CellGrid::neighbour_ranges`] that can hold candidates j > i: those
+    /// of the rows of cells from i's own on (the rows before it hold lower indices only),
+    /// what a loop over each pair once from its lower index ([`CellGrid::pairs_once`])
+    /// visits.
+    #[inline]
+    pub fn forward_ranges(&self, i: usize) -> Neighbourhood {
+        self.ranges_from_row(i, ROWS / 2)
+    }
+
+    /// The ranges of the rows `first_row..ROWS` around sorted particle `i`'s cell.
+    #[inline]
+    fn ranges_from_row(&self, i: usize, first_row: usize) -> Neighbourhood {
+        // 32-bit divisions (the cell count fits a u32), none for the last axis.
+        let mut c = self.cell_of[i];
         let mut coords = [0usize; DIM];
-        for (coord, &n) in coords.iter_mut().zip(&self.dims) {
-            *coord = c % n;
+        for d in 0..DIM - 1 {
+            let n = self.dims[d] as u32;
+            coords[d] = (c % n) as usize;
             c /= n;
         }
+        coords[DIM - 1] = c as usize;
         let last = self.dims[0] - 1;
         let x0 = coords[0].saturating_sub(1);
         let x1 = (coords[0] + 1).min(last);
@@ -278,7 +336,7 @@ impl CellGrid {
             }
         });
         let mut out = Neighbourhood::EMPTY;
-        for row in 0..ROWS {
+        for row in first_row..ROWS {
             // Offsets −1, 0, +1 in each of the axes 1..D, encoded in base 3.
             let mut code = row;
             let mut cc = coords;
@@ -369,7 +427,7 @@ impl CellGrid {
             .map(|c| {
                 // The first particle of a cell is the farthest from the cell's common end.
                 let i = self.cell_start[c] as usize;
-                self.neighbour_ranges(i)
+                (&self.forward_ranges(i))
                     .into_iter()
                     .map(|r| r.range.end.saturating_sub(i))
                     .max()
@@ -494,6 +552,36 @@ mod tests {
                 .max()
                 .unwrap();
             prop_assert_eq!(span, farthest);
+        }
+    }
+
+    proptest! {
+        #![proptest_config(ProptestConfig::with_cases(64))]
+        /// The forward ranges hold every candidate j > i of the full ranges, with its
+        /// offset, in the same order (so a pair loop over them sums in the same order).
+        #[test]
+        fn the_forward_ranges_hold_the_candidates_beyond_a_particle(
+            pts in prop::collection::vec((0.0f64..3.0, 0.0f64..2.0), 1..300),
+            radius in 0.05f64..1.0,
+            periodic in any::<bool>(),
+        ) {
+            let pos: Vec<Vector> = pts.iter().map(|&(x, y)| Vector::new(x, y)).collect();
+            let (min, max) = (Vector::ZERO, Vector::new(3.0, 2.0));
+            let mut grid = if periodic {
+                CellGrid::new_periodic_x(min, max, radius).unwrap()
+            } else {
+                CellGrid::new(min, max, radius)
+            };
+            grid.sort(&pos);
+            let beyond = |i: usize, nb: &Neighbourhood| -> Vec<(usize, Real)> {
+                nb.into_iter()
+                    .flat_map(|r| (r.range.start.max(i + 1)..r.range.end).map(move |j| (j, r.offset.x)))
+                    .collect()
+            };
+            for i in 0..pos.len() {
+                let forward = grid.forward_ranges(i);
+                prop_assert_eq!(beyond(i, &forward), beyond(i, &grid.neighbour_ranges(i)));
+            }
         }
     }
 

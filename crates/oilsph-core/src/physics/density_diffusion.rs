@@ -100,7 +100,7 @@ pub fn renormalised_gradients<K: Kernel>(
                 let (rho_i, phase_i) = (p.rho[i], p.phase[i]);
                 let vol_i = p.mass[i] / rho_i;
                 let (mut m, mut raw) = (Tensor::ZERO, Vector::ZERO);
-                for nr in grid.neighbour_ranges(i) {
+                for nr in grid.forward_ranges(i) {
                     let ri = p.pos[i] + nr.offset;
                     for j in nr.range.start.max(i + 1)..nr.range.end {
                         if p.kind[j] != Kind::Fluid || p.phase[j] != phase_i {

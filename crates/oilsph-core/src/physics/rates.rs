@@ -188,19 +188,16 @@ pub fn compute<K: Kernel>(
                     kappa,
                 };
                 let mut max_visc: Real = 0.0;
-                // The particles of a cell share their neighbour ranges.
-                let mut cell = None;
+                // The particles of a cell share their neighbour ranges (those with j > i).
+                let mut cell = u32::MAX;
+                let mut nb = Neighbourhood::default();
                 for i in base..(base + block).min(n) {
                     let c = grid.cell(i);
-                    let nb = match cell {
-                        Some((k, nb)) if k == c => nb,
-                        _ => {
-                            let nb = grid.neighbour_ranges(i);
-                            cell = Some((c, nb));
-                            nb
-                        }
-                    };
-                    let (t, pr, mv) = (&terms, &pre, &mut max_visc);
+                    if c != cell {
+                        nb = grid.forward_ranges(i);
+                        cell = c;
+                    }
+                    let (t, pr, mv, nb) = (&terms, &pre, &mut max_visc, &nb);
                     if p.kind[i] != Kind::Fluid {
                         boundary_pairs(t, nb, p, pr, i, &mut sums, mv);
                     } else if plain {
@@ -307,7 +304,7 @@ impl<'k, 'p, K: Kernel> Terms<'k, 'p, K> {
 #[inline(always)]
 fn fluid_pairs<K: Kernel, const FULL: bool>(
     t: &Terms<'_, '_, K>,
-    nb: Neighbourhood,
+    nb: &Neighbourhood,
     p: &Particles,
     pre: &PrePass<'_>,
     i: usize,
@@ -524,7 +521,7 @@ fn fluid_pairs<K: Kernel, const FULL: bool>(
 #[inline(always)]
 fn boundary_pairs<K: Kernel>(
     t: &Terms<'_, '_, K>,
-    nb: Neighbourhood,
+    nb: &Neighbourhood,
     p: &Particles,
     pre: &PrePass<'_>,
     i: usize,

@@ -134,7 +134,7 @@ pub fn colour_normals<K: Kernel>(
                 };
                 let vol_i = p.mass[i] / p.rho[i];
                 let mut n = Vector::ZERO;
-                for nr in grid.neighbour_ranges(i) {
+                for nr in grid.forward_ranges(i) {
                     let ri = p.pos[i] + nr.offset;
                     for j in nr.range.start.max(i + 1)..nr.range.end {
                         if p.kind[j] != Kind::Fluid {
