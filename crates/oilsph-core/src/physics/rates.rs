@@ -428,13 +428,11 @@ fn fluid_pairs<K: Kernel, const FULL: bool>(
                     coef, me.press, press[jj], me.inv_rho, inv_rho_j,
                 );
             }
+            let mu = artificial_viscosity::mu(h, vdotr, r2, eta2);
             if alpha > 0.0 {
                 scalar += artificial_viscosity::pair_scalar(
                     alpha,
-                    h,
-                    vdotr,
-                    r2,
-                    eta2,
+                    mu,
                     0.5 * (me.c0 + pj.c0),
                     0.5 * (me.rho + rho_j),
                 );
@@ -458,7 +456,7 @@ fn fluid_pairs<K: Kernel, const FULL: bool>(
             let along = dr * (scalar * f);
             acc -= along * m_j;
             acc_j += along * m_i;
-            *max_visc = max_visc.max((h * vdotr / (r2 + eta2)).abs());
+            *max_visc = max_visc.max(mu.abs());
 
             match tension {
                 Some(SurfaceTensionModel::Morris) if nhat_i != Vector::ZERO => {
@@ -735,10 +733,7 @@ fn wall_pair<K: Kernel>(
             if params.alpha > 0.0 {
                 scalar += artificial_viscosity::pair_scalar(
                     params.alpha,
-                    h,
-                    vdotr,
-                    r2,
-                    eta2,
+                    artificial_viscosity::mu(h, vdotr, r2, eta2),
                     0.5 * (me.c0 + pj.c0),
                     0.5 * (me.rho + rho_j),
                 );
@@ -766,7 +761,7 @@ fn wall_pair<K: Kernel>(
         }
         *acc -= dr * (m_j * scalar * f);
         if viscous {
-            *max_visc = max_visc.max((h * vdotr / (r2 + eta2)).abs());
+            *max_visc = max_visc.max(artificial_viscosity::mu(h, vdotr, r2, eta2).abs());
         }
     }
 }
@@ -909,10 +904,7 @@ mod tests {
                         )
                         + artificial_viscosity::pair_scalar(
                             prm.alpha,
-                            h,
-                            vdotr,
-                            r2,
-                            eta2,
+                            artificial_viscosity::mu(h, vdotr, r2, eta2),
                             0.5 * (phi.c0 + phj.c0),
                             0.5 * (p.rho[i] + p.rho[j]),
                         );
