@@ -1,8 +1,9 @@
 //! Cell-linked list neighbour search.
 //!
 //! The domain is cut into cells of side ≥ the kernel support 2h. Every stage, particles are
-//! counting-sorted by cell (stable, O(N)) and all particle arrays reordered, so the particles
-//! of one cell are contiguous and, because cells are numbered x-fastest, the 3 cells of a row
+//! counting-sorted by cell (stable, O(N)), within a cell by y, and all particle arrays
+//! reordered, so the particles of one cell are contiguous and, because cells are numbered
+//! x-fastest, the 3 cells of a row
 //! (ix − 1 … ix + 1) are one contiguous range. The neighbours of particle i are then found in
 //! 3^(D−1) contiguous index ranges (3 in 2D, 9 in 3D), which is what makes the pair loop
 //! cache-friendly. Candidates still have to be checked against r < 2h.
@@ -255,7 +256,8 @@ impl CellGrid {
     }
 
     /// Bins the particles at `pos` and returns the stable permutation that sorts them by
-    /// cell (new index k holds old particle `perm[k]`). The caller must reorder every
+    /// cell, and within a cell by y ([`CellGrid::sort_cells_by_y`]; new index k holds old
+    /// particle `perm[k]`). The caller must reorder every
     /// particle array with it; the grid's own per-particle data is already in the new order.
     pub fn sort(&mut self, pos: &[Vector]) -> &[u32] {
         let n = pos.len();
@@ -284,7 +286,54 @@ impl CellGrid {
             self.perm[slot] = i as u32;
             self.cell_of[slot] = c;
         }
+        self.sort_cells_by_y(pos);
         &self.perm
+    }
+
+    /// Orders the particles of each cell by y, ties in their order (a stable insertion
+    /// sort, in parallel over runs of whole cells). A particle's candidates inside the
+    /// support are then, in each cell of the rows beside and above its own, mostly one run
+    /// of the cell's particles, so the pair loop's test of the distance against the support
+    /// is predicted far better than in the order the flow left them (docs/performance.md).
+    /// The sort is cheap: from one stage to the next, few particles change places.
+    fn sort_cells_by_y(&mut self, pos: &[Vector]) {
+        const RUN: usize = 4096;
+        let ncells = self.cell_start.len() - 1;
+        // Runs of whole cells of about RUN particles, each with its first cell.
+        let mut runs: Vec<(usize, &mut [u32])> = Vec::new();
+        let (mut rest, mut c, mut start) = (&mut self.perm[..], 0, 0usize);
+        while c < ncells {
+            let first = c;
+            while c < ncells && (self.cell_start[c + 1] as usize) - start < RUN {
+                c += 1;
+            }
+            c = c.max(first + 1).min(ncells);
+            let end = self.cell_start[c] as usize;
+            let (run, tail) = std::mem::take(&mut rest).split_at_mut(end - start);
+            runs.push((first, run));
+            rest = tail;
+            start = end;
+        }
+        let cell_start = &self.cell_start;
+        runs.into_par_iter().for_each(|(first, run)| {
+            let base = cell_start[first] as usize;
+            let mut c = first;
+            while c < ncells && (cell_start[c] as usize) - base < run.len() {
+                let (a, b) = (
+                    cell_start[c] as usize - base,
+                    cell_start[c + 1] as usize - base,
+                );
+                let cell = &mut run[a..b];
+                for k in 1..cell.len() {
+                    let mut m = k;
+                    while m > 0 && pos[cell[m - 1] as usize].y > pos[cell[m] as usize].y {
+                        cell.swap(m - 1, m);
+                        m -= 1;
+                    }
+                }
+                c += 1;
+            }
+        });
     }
 
     /// The cell of sorted particle `i`. Valid after [`CellGrid::sort`].
@@ -611,21 +660,32 @@ mod tests {
     }
 
     #[test]
-    fn sort_is_stable_and_a_permutation() {
-        let pos: Vec<Vector> = (0..100)
-            .map(|i| Vector::new((i * 37 % 100) as Real * 0.01, (i % 7) as Real * 0.1))
-            .collect();
-        let mut grid = CellGrid::new(Vector::ZERO, Vector::new(1.0, 1.0), 0.2);
-        let perm = grid.sort(&pos).to_vec();
-        let mut seen = perm.clone();
-        seen.sort();
-        assert_eq!(seen, (0..100).collect::<Vec<u32>>());
-        // Within one cell, original order is kept.
-        for w in perm.windows(2) {
-            let (a, b) = (w[0] as usize, w[1] as usize);
-            let ca = grid.linear(grid.coords_of(pos[a]));
-            let cb = grid.linear(grid.coords_of(pos[b]));
-            assert!(ca < cb || (ca == cb && a < b));
+    fn sort_is_by_cell_then_y_stable_and_a_permutation() {
+        // Sizes below and above the parallel runs of cells (4,096 particles), y with ties.
+        for n in [100usize, 20_000] {
+            let pos: Vec<Vector> = (0..n)
+                .map(|i| Vector::new((i * 37 % 101) as Real * 0.0099, (i % 7) as Real * 0.14))
+                .collect();
+            let mut grid = CellGrid::new(Vector::ZERO, Vector::new(1.0, 1.0), 0.2);
+            let perm = grid.sort(&pos).to_vec();
+            let mut seen = perm.clone();
+            seen.sort();
+            assert_eq!(seen, (0..n as u32).collect::<Vec<u32>>());
+            // By cell, within a cell by y, and ties in the original order.
+            let key = |k: u32| {
+                let p = pos[k as usize];
+                (grid.linear(grid.coords_of(p)), p.y, k)
+            };
+            for w in perm.windows(2) {
+                let (a, b) = (key(w[0]), key(w[1]));
+                assert!(
+                    a.partial_cmp(&b) == Some(std::cmp::Ordering::Less),
+                    "{a:?} {b:?}"
+                );
+            }
+            for (k, &old) in perm.iter().enumerate() {
+                assert_eq!(grid.cell(k) as usize, key(old).0);
+            }
         }
     }
 }
