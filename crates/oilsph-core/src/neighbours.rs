@@ -579,6 +579,19 @@ mod tests {
         }
     }
 
+    /// The points in a 3 m × 2 m box, sorted on a grid for `radius` (periodic in x or not).
+    fn sorted_grid(pts: &[(f64, f64)], radius: Real, periodic: bool) -> (Vec<Vector>, CellGrid) {
+        let pos: Vec<Vector> = pts.iter().map(|&(x, y)| Vector::new(x, y)).collect();
+        let (min, max) = (Vector::ZERO, Vector::new(3.0, 2.0));
+        let mut grid = if periodic {
+            CellGrid::new_periodic_x(min, max, radius).unwrap()
+        } else {
+            CellGrid::new(min, max, radius)
+        };
+        grid.sort(&pos);
+        (pos, grid)
+    }
+
     proptest! {
         #![proptest_config(ProptestConfig::with_cases(64))]
         #[test]
@@ -587,14 +600,7 @@ mod tests {
             radius in 0.05f64..1.0,
             periodic in any::<bool>(),
         ) {
-            let pos: Vec<Vector> = pts.iter().map(|&(x, y)| Vector::new(x, y)).collect();
-            let (min, max) = (Vector::ZERO, Vector::new(3.0, 2.0));
-            let mut grid = if periodic {
-                CellGrid::new_periodic_x(min, max, radius).unwrap()
-            } else {
-                CellGrid::new(min, max, radius)
-            };
-            grid.sort(&pos);
+            let (pos, grid) = sorted_grid(&pts, radius, periodic);
             let span = grid.forward_span();
             let farthest = (0..pos.len())
                 .flat_map(|i| grid.neighbour_ranges(i).into_iter().map(move |r| r.range.end.saturating_sub(i)))
@@ -614,14 +620,7 @@ mod tests {
             radius in 0.05f64..1.0,
             periodic in any::<bool>(),
         ) {
-            let pos: Vec<Vector> = pts.iter().map(|&(x, y)| Vector::new(x, y)).collect();
-            let (min, max) = (Vector::ZERO, Vector::new(3.0, 2.0));
-            let mut grid = if periodic {
-                CellGrid::new_periodic_x(min, max, radius).unwrap()
-            } else {
-                CellGrid::new(min, max, radius)
-            };
-            grid.sort(&pos);
+            let (pos, grid) = sorted_grid(&pts, radius, periodic);
             let beyond = |i: usize, nb: &Neighbourhood| -> Vec<(usize, Real)> {
                 nb.into_iter()
                     .flat_map(|r| (r.range.start.max(i + 1)..r.range.end).map(move |j| (j, r.offset.x)))
