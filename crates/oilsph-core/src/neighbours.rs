@@ -3,10 +3,11 @@
 //! The domain is cut into cells of side ≥ the kernel support 2h. Every stage, particles are
 //! counting-sorted by cell (stable, O(N)), within a cell by y, and all particle arrays
 //! reordered, so the particles of one cell are contiguous and, because cells are numbered
-//! x-fastest, the 3 cells of a row
-//! (ix − 1 … ix + 1) are one contiguous range. The neighbours of particle i are then found in
-//! 3^(D−1) contiguous index ranges (3 in 2D, 9 in 3D), which is what makes the pair loop
-//! cache-friendly. Candidates still have to be checked against r < 2h.
+//! x-fastest, the 3 cells of a row (ix − 1 … ix + 1) are one contiguous range. The
+//! neighbours of particle i are then found in 3^(D−1) contiguous index ranges (3 in 2D, 9
+//! in 3D), which is what makes the pair loop cache-friendly. Candidates still have to be
+//! checked against r < 2h; in y order, those inside the support are mostly one run of each
+//! cell.
 //!
 //! **Periodic in x.** With [`CellGrid::new_periodic_x`] the cells tile the period L exactly
 //! (⌊L/2h⌋ ≥ 3 of them), and the cells at either end of a row see the row's other end: a
@@ -257,8 +258,8 @@ impl CellGrid {
 
     /// Bins the particles at `pos` and returns the stable permutation that sorts them by
     /// cell, and within a cell by y ([`CellGrid::sort_cells_by_y`]; new index k holds old
-    /// particle `perm[k]`). The caller must reorder every
-    /// particle array with it; the grid's own per-particle data is already in the new order.
+    /// particle `perm[k]`). The caller must reorder every particle array with it; the
+    /// grid's own per-particle data is already in the new order.
     pub fn sort(&mut self, pos: &[Vector]) -> &[u32] {
         let n = pos.len();
         self.unsorted_cells.clear();
