@@ -58,6 +58,18 @@ impl Neighbourhood {
         len: 0,
     };
 
+    /// Range `k`, if there is one.
+    #[inline(always)]
+    fn range(&self, k: usize) -> Option<NeighbourRange> {
+        let (&(a, b), &offset_x) = self.bounds[..self.len].get(k).zip(self.offset_x.get(k))?;
+        let mut offset = Vector::ZERO;
+        offset.x = offset_x;
+        Some(NeighbourRange {
+            range: a as usize..b as usize,
+            offset,
+        })
+    }
+
     #[inline(always)]
     fn push(&mut self, start: u32, end: u32, offset_x: Real) {
         self.bounds[self.len] = (start, end);
@@ -77,18 +89,9 @@ impl Iterator for NeighbourRanges {
     type Item = NeighbourRange;
     #[inline(always)]
     fn next(&mut self) -> Option<NeighbourRange> {
-        if self.next >= self.of.len {
-            return None;
-        }
-        let k = self.next;
+        let r = self.of.range(self.next)?;
         self.next += 1;
-        let (a, b) = self.of.bounds[k];
-        let mut offset = Vector::ZERO;
-        offset.x = self.of.offset_x[k];
-        Some(NeighbourRange {
-            range: a as usize..b as usize,
-            offset,
-        })
+        Some(r)
     }
 }
 
@@ -112,17 +115,9 @@ impl Iterator for NeighbourRangesRef<'_> {
     type Item = NeighbourRange;
     #[inline(always)]
     fn next(&mut self) -> Option<NeighbourRange> {
-        let k = self.next;
-        let (&(a, b), &offset_x) = self.of.bounds[..self.of.len]
-            .get(k)
-            .zip(self.of.offset_x.get(k))?;
+        let r = self.of.range(self.next)?;
         self.next += 1;
-        let mut offset = Vector::ZERO;
-        offset.x = offset_x;
-        Some(NeighbourRange {
-            range: a as usize..b as usize,
-            offset,
-        })
+        Some(r)
     }
 }
 
@@ -300,8 +295,8 @@ impl CellGrid {
     fn sort_cells_by_y(&mut self, pos: &[Vector]) {
         const RUN: usize = 4096;
         let ncells = self.cell_start.len() - 1;
-        // Runs of whole cells of about RUN particles, each with its first cell.
-        let mut runs: Vec<(usize, &mut [u32])> = Vec::new();
+        // Runs of whole cells of about RUN particles, each with its cells.
+        let mut runs: Vec<(Range<usize>, &mut [u32])> = Vec::new();
         let (mut rest, mut c, mut start) = (&mut self.perm[..], 0, 0usize);
         while c < ncells {
             let first = c;
@@ -311,15 +306,14 @@ impl CellGrid {
             c = c.max(first + 1).min(ncells);
             let end = self.cell_start[c] as usize;
             let (run, tail) = std::mem::take(&mut rest).split_at_mut(end - start);
-            runs.push((first, run));
+            runs.push((first..c, run));
             rest = tail;
             start = end;
         }
         let cell_start = &self.cell_start;
-        runs.into_par_iter().for_each(|(first, run)| {
-            let base = cell_start[first] as usize;
-            let mut c = first;
-            while c < ncells && (cell_start[c] as usize) - base < run.len() {
+        runs.into_par_iter().for_each(|(cells, run)| {
+            let base = cell_start[cells.start] as usize;
+            for c in cells {
                 let (a, b) = (
                     cell_start[c] as usize - base,
                     cell_start[c + 1] as usize - base,
@@ -332,7 +326,6 @@ impl CellGrid {
                         m -= 1;
                     }
                 }
-                c += 1;
             }
         });
     }

@@ -729,11 +729,12 @@ fn wall_pair<K: Kernel>(
         };
         let mut scalar =
             pressure_gradient::pair_scalar(me.press.max(0.0), press_j, me.inv_rho, inv_rho_j);
+        let mu = artificial_viscosity::mu(h, vdotr, r2, eta2);
         if viscous {
             if params.alpha > 0.0 {
                 scalar += artificial_viscosity::pair_scalar(
                     params.alpha,
-                    artificial_viscosity::mu(h, vdotr, r2, eta2),
+                    mu,
                     0.5 * (me.c0 + pj.c0),
                     0.5 * (me.rho + rho_j),
                 );
@@ -761,7 +762,7 @@ fn wall_pair<K: Kernel>(
         }
         *acc -= dr * (m_j * scalar * f);
         if viscous {
-            *max_visc = max_visc.max(artificial_viscosity::mu(h, vdotr, r2, eta2).abs());
+            *max_visc = max_visc.max(mu.abs());
         }
     }
 }
