@@ -257,12 +257,14 @@ impl CellGrid {
     /// grid's own per-particle data is already in the new order.
     pub fn sort(&mut self, pos: &[Vector]) -> &[u32] {
         let n = pos.len();
-        self.unsorted_cells.clear();
+        // The arrays of the last sort are reused: no allocation per stage.
+        let mut cells = std::mem::take(&mut self.unsorted_cells);
+        cells.clear();
         let this = &*self;
-        let cells: Vec<u32> = pos
-            .par_iter()
-            .map(|&p| this.linear(this.coords_of(p)) as u32)
-            .collect();
+        cells.par_extend(
+            pos.par_iter()
+                .map(|&p| this.linear(this.coords_of(p)) as u32),
+        );
         self.unsorted_cells = cells;
         let ncells = self.cell_start.len() - 1;
         self.cell_start.iter_mut().for_each(|c| *c = 0);
@@ -274,14 +276,17 @@ impl CellGrid {
         }
         self.perm.resize(n, 0);
         self.cell_of.resize(n, 0);
-        // Scatter in particle order: stable, hence deterministic.
-        let mut next: Vec<u32> = self.cell_start[..ncells].to_vec();
+        // Scatter in particle order: stable, hence deterministic. Each cell's start serves
+        // as its next free slot, which leaves it at the start of the next cell: shifted back
+        // by one cell after.
         for (i, &c) in self.unsorted_cells.iter().enumerate() {
-            let slot = next[c as usize] as usize;
-            next[c as usize] += 1;
+            let slot = self.cell_start[c as usize] as usize;
+            self.cell_start[c as usize] += 1;
             self.perm[slot] = i as u32;
             self.cell_of[slot] = c;
         }
+        self.cell_start.copy_within(0..ncells, 1);
+        self.cell_start[0] = 0;
         self.sort_cells_by_y(pos);
         &self.perm
     }
