@@ -209,6 +209,21 @@ mod tests {
         (plain, corrected)
     }
 
+    /// One pair worked by hand: δ h c0 = 0.1 × 0.02 × 30 = 0.06 m²/s, ρ_j − ρ_i = 2 kg/m³,
+    /// r² = 4e-4 m², η² = 4e-6 m², F = −3e5 1/m⁴, V_j = 4e-4 m²:
+    /// −2 × 0.06 × 2 × (4e-4/4.04e-4) × (−3e5) × 4e-4 = 28.5149 kg/m³/s, and
+    /// ρ^H_ji = 1000 × (0, −9.81) · (0, −0.02)/30² = 0.218 kg/m³ for r_ij = (0, 0.02) m.
+    #[test]
+    fn a_pair_is_the_formula_worked_by_hand() {
+        let d = pair(0.06, 2.0, 4e-4, -3e5, 4e-6, 4e-4);
+        let expected = -2.0 * 0.06 * 2.0 * (4e-4 / 4.04e-4) * -3e5 * 4e-4;
+        assert!((d - expected).abs() < 1e-12 * expected.abs(), "{d} vs {expected}");
+        assert!((d - 28.5149).abs() < 1e-4, "{d}");
+        let g = Vector::new(0.0, -9.81);
+        let rho_h = hydrostatic_difference(1000.0, g, Vector::new(0.0, 0.02), 30.0);
+        assert!((rho_h - 0.218).abs() < 1e-12, "{rho_h}");
+    }
+
     /// A hydrostatic-like linear density field: the renormalised gradient is exact at
     /// every particle, the free surface included, and Antuono's diffusion of it is zero
     /// where the plain term is not (at the surface). Without the renormalisation, or with
