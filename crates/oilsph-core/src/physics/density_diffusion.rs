@@ -214,7 +214,10 @@ mod tests {
     fn a_pair_is_the_formula_worked_by_hand() {
         let d = pair(0.06, 2.0, 4e-4, -3e5, 4e-6, 4e-4);
         let expected = -2.0 * 0.06 * 2.0 * (4e-4 / 4.04e-4) * -3e5 * 4e-4;
-        assert!((d - expected).abs() < 1e-12 * expected.abs(), "{d} vs {expected}");
+        assert!(
+            (d - expected).abs() < 1e-12 * expected.abs(),
+            "{d} vs {expected}"
+        );
         assert!((d - 28.5149).abs() < 1e-4, "{d}");
         let g = Vector::new(0.0, -9.81);
         let rho_h = hydrostatic_difference(1000.0, g, Vector::new(0.0, 0.02), 30.0);
