@@ -154,6 +154,8 @@ pub struct CellGrid {
     cell_of: Vec<u32>,
     perm: Vec<u32>,
     unsorted_cells: Vec<u32>,
+    /// [`CellGrid::forward_span`], measured once per sort.
+    forward_span: usize,
 }
 
 impl CellGrid {
@@ -182,6 +184,7 @@ impl CellGrid {
             cell_of: Vec::new(),
             perm: Vec::new(),
             unsorted_cells: Vec::new(),
+            forward_span: 0,
         }
     }
 
@@ -288,6 +291,7 @@ impl CellGrid {
         self.cell_start.copy_within(0..ncells, 1);
         self.cell_start[0] = 0;
         self.sort_cells_by_y(pos);
+        self.forward_span = self.measure_forward_span();
         &self.perm
     }
 
@@ -467,8 +471,14 @@ impl CellGrid {
     /// The farthest, in sorted index, that a particle's last candidate lies beyond it:
     /// the largest `end − i` over the particles i and their [`CellGrid::neighbour_ranges`]
     /// (each range `start..end`). Every candidate j > i of particle i is below i + this.
-    /// Valid after [`CellGrid::sort`]; 0 without particles.
+    /// Valid after [`CellGrid::sort`], which measures it once for every pass of the stage
+    /// ([`CellGrid::pair_block`]); 0 without particles.
     pub fn forward_span(&self) -> usize {
+        self.forward_span
+    }
+
+    /// [`CellGrid::forward_span`] from the cells (one pass over them).
+    fn measure_forward_span(&self) -> usize {
         let ncells = self.cell_start.len() - 1;
         (0..ncells)
             .filter(|&c| self.cell_start[c + 1] > self.cell_start[c])
