@@ -157,7 +157,8 @@ pub struct CaseSpec {
     pub output: OutputSpec,
 }
 
-/// The simulation box (m). A particle leaving it stops the run.
+/// The simulation box (m). A fluid particle leaving it is removed from the run (or stops
+/// it: [`DomainExit`]); a body's particle leaving it stops the run.
 #[derive(Clone, Debug, Serialize, Deserialize, PartialEq)]
 #[serde(deny_unknown_fields)]
 pub struct DomainSpec {
@@ -169,6 +170,46 @@ pub struct DomainSpec {
     /// at the other); only x is supported.
     #[serde(default, skip_serializing_if = "Vec::is_empty")]
     pub periodic: Vec<PeriodicAxis>,
+    /// What happens to a fluid particle that leaves the box.
+    #[serde(default, skip_serializing_if = "DomainExit::is_default")]
+    pub exit: DomainExit,
+    /// With `exit = "remove"`: the largest share of the fluid particles (of those at the
+    /// start) that may leave before the run stops as unstable.
+    #[serde(
+        default = "default_max_removed",
+        skip_serializing_if = "is_default_max_removed"
+    )]
+    pub max_removed: Real,
+}
+
+/// What happens to a fluid particle that leaves the domain.
+#[derive(Clone, Copy, Debug, Default, Serialize, Deserialize, PartialEq, Eq)]
+#[serde(rename_all = "lowercase")]
+pub enum DomainExit {
+    /// It is taken out of the run and counted (`run.json`, a warning), as a splash thrown
+    /// out of an open flume is; the run stops once more than `max_removed` of the fluid
+    /// has left.
+    #[default]
+    Remove,
+    /// The run stops as unstable.
+    Stop,
+}
+
+impl DomainExit {
+    fn is_default(&self) -> bool {
+        *self == DomainExit::default()
+    }
+}
+
+/// The default `domain.max_removed`: 1% of the fluid particles.
+pub const DEFAULT_MAX_REMOVED: Real = 0.01;
+
+fn default_max_removed() -> Real {
+    DEFAULT_MAX_REMOVED
+}
+
+fn is_default_max_removed(v: &Real) -> bool {
+    *v == DEFAULT_MAX_REMOVED
 }
 
 /// An axis along which the domain can be periodic.

@@ -1,8 +1,11 @@
 //! A running simulation: particles, parameters, neighbour grid, integrator and clock.
 //!
 //! [`Simulation::step`] advances one time step and checks the new state: non-finite values,
-//! particles leaving the domain and a collapsing Δt stop the run with an [`Instability`]
-//! that says what happened, when and where.
+//! a body's particle leaving the domain and a collapsing Δt stop the run with an
+//! [`Instability`] that says what happened, when and where. A fluid particle that leaves
+//! the domain is taken out of the run and counted in [`Removed`] (a splash thrown out of an
+//! open flume), until more than `domain.max_removed` of the fluid has left; with
+//! `domain.exit = "stop"` the first one stops the run.
 
 use crate::bodies::{Bodies, BodyState, Stage};
 use crate::case::{Case, CaseError, CaseSpec};
@@ -381,6 +384,30 @@ pub enum Instability {
         /// Domain upper corner (m).
         max: [Real; 2],
     },
+    /// More fluid particles left the domain than `domain.max_removed` allows.
+    #[error("{count} fluid particles have left the domain by t = {t:.6} s (step {step}), more than domain.max_removed = {share} of the {fluid} fluid particles allows; the last was at ({x:.4}, {y:.4}) m, through the {side} of {min:?} to {max:?}")]
+    TooManyRemoved {
+        /// Fluid particles removed so far.
+        count: u64,
+        /// Fluid particles at the start.
+        fluid: u64,
+        /// `domain.max_removed`.
+        share: Real,
+        /// Time (s).
+        t: Real,
+        /// Step.
+        step: u64,
+        /// Position x of the last one (m).
+        x: Real,
+        /// Position y of the last one (m).
+        y: Real,
+        /// The side of the box it crossed.
+        side: Side,
+        /// Domain lower corner (m).
+        min: [Real; 2],
+        /// Domain upper corner (m).
+        max: [Real; 2],
+    },
     /// Δt collapsed below the floor.
     #[error("the time step collapsed to {dt:e} s at t = {t:.6} s (step {step}), below {floor:e} s (the first step's {dt_first:e} s times time.dt_collapse_ratio)")]
     DtCollapse {
@@ -395,6 +422,88 @@ pub enum Instability {
         /// Step.
         step: u64,
     },
+}
+
+/// A side of the domain box.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "lowercase")]
+pub enum Side {
+    /// x below `domain.min`.
+    Left,
+    /// x above `domain.max`.
+    Right,
+    /// y below `domain.min`.
+    Bottom,
+    /// y above `domain.max`.
+    Top,
+}
+
+impl Side {
+    /// The side a position outside the box `lo`–`hi` crossed (the farthest out, in units of
+    /// the box, where it is outside on two).
+    pub fn of(r: Vector, lo: Vector, hi: Vector) -> Side {
+        let size = (hi - lo).max(Vector::splat(Real::MIN_POSITIVE));
+        let out = [
+            ((lo.x - r.x) / size.x, Side::Left),
+            ((r.x - hi.x) / size.x, Side::Right),
+            ((lo.y - r.y) / size.y, Side::Bottom),
+            ((r.y - hi.y) / size.y, Side::Top),
+        ];
+        out.iter()
+            .fold(out[0], |a, &b| if b.0 > a.0 { b } else { a })
+            .1
+    }
+
+    /// The side's name, as in `run.json`.
+    pub fn name(self) -> &'static str {
+        match self {
+            Side::Left => "left",
+            Side::Right => "right",
+            Side::Bottom => "bottom",
+            Side::Top => "top",
+        }
+    }
+}
+
+impl std::fmt::Display for Side {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.write_str(self.name())
+    }
+}
+
+/// One fluid particle that left the domain and was taken out of the run.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct Escape {
+    /// Particle id.
+    pub id: u32,
+    /// Phase index.
+    pub phase: u8,
+    /// Time (s).
+    pub t: Real,
+    /// Step.
+    pub step: u64,
+    /// Where it was when it was found outside (m).
+    pub pos: [Real; 2],
+    /// Its velocity then (m/s).
+    pub vel: [Real; 2],
+    /// The side it crossed.
+    pub side: Side,
+}
+
+/// The fluid particles that left the domain and were taken out of the run.
+#[derive(Clone, Debug, Default, PartialEq, Serialize, Deserialize)]
+pub struct Removed {
+    /// How many.
+    pub count: u64,
+    /// Their mass by phase, in the case's phase order (kg; kg/m in 2D).
+    pub mass: Vec<Real>,
+    /// The first [`Removed::KEPT`] of them, in the order they left.
+    pub first: Vec<Escape>,
+}
+
+impl Removed {
+    /// How many escapes [`Removed::first`] keeps.
+    pub const KEPT: usize = 100;
 }
 
 /// The state that a checkpoint must hold to resume a run exactly.
@@ -419,6 +528,8 @@ pub struct Checkpoint {
     pub steps: u64,
     /// Δt of the first step (s).
     pub dt_first: Option<Real>,
+    /// The fluid particles taken out of the run so far.
+    pub removed: Removed,
 }
 
 /// A running simulation.
@@ -449,6 +560,10 @@ pub struct Simulation {
     pub summary: Vec<String>,
     /// For every fluid region released during the run: its index and whether it has been.
     releases: Vec<(usize, bool)>,
+    /// Fluid particles at the start.
+    fluid_at_start: u64,
+    /// The fluid particles that left the domain and were taken out.
+    removed: Removed,
 }
 
 impl Simulation {
@@ -474,6 +589,11 @@ impl Simulation {
         };
         let mut warnings = case.warnings.clone();
         warnings.extend(s.warnings);
+        let fluid_at_start = s.particles.count_kinds()[Kind::Fluid as usize] as u64;
+        let removed = Removed {
+            mass: vec![0.0; case.params.phases.len()],
+            ..Removed::default()
+        };
         Ok(Self {
             particles: s.particles,
             system: SphSystem {
@@ -511,6 +631,8 @@ impl Simulation {
                 .filter(|&k| case.regions[k].release.is_some())
                 .map(|k| (k, false))
                 .collect(),
+            fluid_at_start,
+            removed,
             case,
         })
     }
@@ -618,21 +740,108 @@ impl Simulation {
         self.check_state().map(|_| report)
     }
 
-    fn check_state(&self) -> Result<(), Instability> {
+    fn check_state(&mut self) -> Result<(), Instability> {
+        loop {
+            let p = &self.particles;
+            let (lo, hi) = (self.domain_min, self.domain_max);
+            let bad = (0..p.len()).into_par_iter().find_first(|&i| {
+                let r = p.pos[i];
+                !(r.is_finite() && p.vel[i].is_finite() && p.rho[i].is_finite())
+                    || r.cmplt(lo).any()
+                    || r.cmpgt(hi).any()
+            });
+            let Some(i) = bad else { return Ok(()) };
+            let finite = p.pos[i].is_finite() && p.vel[i].is_finite() && p.rho[i].is_finite();
+            if !(finite
+                && p.kind[i] == Kind::Fluid
+                && self.case.domain_exit == crate::case::DomainExit::Remove)
+            {
+                return Err(self.instability_at(i));
+            }
+            self.remove_escaped()?;
+        }
+    }
+
+    /// Takes every finite fluid particle outside the domain out of the run (keeping the
+    /// order of the others), records it, and stops the run once more have left than
+    /// `domain.max_removed` allows.
+    fn remove_escaped(&mut self) -> Result<(), Instability> {
+        let (lo, hi) = (self.domain_min, self.domain_max);
+        let (t, step) = (self.time, self.integrator.steps);
+        let p = &self.particles;
+        let mut keep: Vec<u32> = Vec::with_capacity(p.len());
+        let mut last = None;
+        for i in 0..p.len() {
+            let r = p.pos[i];
+            let escaped = p.kind[i] == Kind::Fluid
+                && r.is_finite()
+                && p.vel[i].is_finite()
+                && p.rho[i].is_finite()
+                && (r.cmplt(lo).any() || r.cmpgt(hi).any());
+            if !escaped {
+                keep.push(i as u32);
+                continue;
+            }
+            let side = Side::of(r, lo, hi);
+            let removed = &mut self.removed;
+            removed.count += 1;
+            let phase = p.phase[i] as usize;
+            if removed.mass.len() <= phase {
+                removed.mass.resize(phase + 1, 0.0);
+            }
+            removed.mass[phase] += p.mass[i];
+            if removed.first.len() < Removed::KEPT {
+                removed.first.push(Escape {
+                    id: p.id[i],
+                    phase: p.phase[i],
+                    t,
+                    step,
+                    pos: r.to_array(),
+                    vel: p.vel[i].to_array(),
+                    side,
+                });
+            }
+            last = Some((r, side));
+        }
+        self.particles.reorder(&keep, &mut self.system.scratch);
+        let share = self.case.max_removed_share;
+        let allowed = (share * self.fluid_at_start as Real).floor() as u64;
+        match last {
+            Some((r, side)) if self.removed.count > allowed => Err(Instability::TooManyRemoved {
+                count: self.removed.count,
+                fluid: self.fluid_at_start,
+                share,
+                t,
+                step,
+                x: r.x,
+                y: r.y,
+                side,
+                min: lo.to_array(),
+                max: hi.to_array(),
+            }),
+            _ => Ok(()),
+        }
+    }
+
+    /// The fluid particles that left the domain and were taken out of the run so far.
+    pub fn removed(&self) -> &Removed {
+        &self.removed
+    }
+
+    /// Fluid particles at the start of the run.
+    pub fn fluid_at_start(&self) -> u64 {
+        self.fluid_at_start
+    }
+
+    /// The instability that particle `i` (non-finite, or outside the domain) stands for.
+    fn instability_at(&self, i: usize) -> Instability {
         let p = &self.particles;
         let (lo, hi) = (self.domain_min, self.domain_max);
-        let bad = (0..p.len()).into_par_iter().find_first(|&i| {
-            let r = p.pos[i];
-            !(r.is_finite() && p.vel[i].is_finite() && p.rho[i].is_finite())
-                || r.cmplt(lo).any()
-                || r.cmpgt(hi).any()
-        });
-        let Some(i) = bad else { return Ok(()) };
         let r = p.pos[i];
         let step = self.integrator.steps;
         let t = self.time;
         if r.is_finite() && p.vel[i].is_finite() && p.rho[i].is_finite() {
-            Err(Instability::LeftDomain {
+            Instability::LeftDomain {
                 id: p.id[i],
                 t,
                 step,
@@ -640,7 +849,7 @@ impl Simulation {
                 y: r.y,
                 min: lo.to_array(),
                 max: hi.to_array(),
-            })
+            }
         } else {
             let quantity = if !r.is_finite() {
                 "position"
@@ -649,14 +858,14 @@ impl Simulation {
             } else {
                 "density"
             };
-            Err(Instability::NonFinite {
+            Instability::NonFinite {
                 id: p.id[i],
                 quantity: quantity.into(),
                 t,
                 step,
                 x: p.pos_n[i].x,
                 y: p.pos_n[i].y,
-            })
+            }
         }
     }
 
@@ -690,14 +899,17 @@ impl Simulation {
             time: self.time,
             steps: self.integrator.steps,
             dt_first: self.dt_first,
+            removed: self.removed.clone(),
         }
     }
 
     /// Restores a checkpoint taken from a simulation of the same case.
     pub fn restore(&mut self, c: Checkpoint) -> Result<(), String> {
-        if c.particles.len() != self.particles.len() || !c.particles.lengths_consistent() {
+        let removed = c.removed.count as usize;
+        if c.particles.len() + removed != self.particles.len() || !c.particles.lengths_consistent()
+        {
             return Err(format!(
-                "the checkpoint holds {} particles, the case {}",
+                "the checkpoint holds {} particles and {removed} removed, the case {}",
                 c.particles.len(),
                 self.particles.len()
             ));
@@ -719,6 +931,12 @@ impl Simulation {
         self.system.bodies.apply(c.time, &mut self.particles);
         self.integrator.steps = c.steps;
         self.dt_first = c.dt_first;
+        self.removed = c.removed;
+        if self.removed.mass.len() < self.system.params.phases.len() {
+            self.removed
+                .mass
+                .resize(self.system.params.phases.len(), 0.0);
+        }
         Ok(())
     }
 

@@ -378,7 +378,8 @@ impl RunOutput {
     }
 }
 
-const CHECKPOINT_FORMAT: u32 = 3;
+/// Raised whenever [`Checkpoint`] changes (4: the removed fluid particles).
+const CHECKPOINT_FORMAT: u32 = 4;
 
 #[derive(Serialize, Deserialize)]
 struct CheckpointFile {
@@ -400,20 +401,22 @@ pub fn read_checkpoint(dir: &Path, case_json: &str) -> Result<Checkpoint, Output
         });
     }
     let bytes = std::fs::read(&path).map_err(io_err(&path))?;
-    let file: CheckpointFile =
-        bincode::deserialize(&bytes).map_err(|e| OutputError::Checkpoint {
-            path: path.clone(),
-            message: format!("not a readable oilsph checkpoint ({e}); start without --resume"),
-        })?;
-    if file.format != CHECKPOINT_FORMAT {
+    // The format comes first, so that a checkpoint of another version is named as such
+    // rather than as unreadable.
+    let unreadable = |e: bincode::Error| OutputError::Checkpoint {
+        path: path.clone(),
+        message: format!("not a readable oilsph checkpoint ({e}); start without --resume"),
+    };
+    let format: u32 = bincode::deserialize(&bytes).map_err(unreadable)?;
+    if format != CHECKPOINT_FORMAT {
         return Err(OutputError::Checkpoint {
             path,
             message: format!(
-                "checkpoint format {} is not {CHECKPOINT_FORMAT}",
-                file.format
+                "checkpoint format {format} is not {CHECKPOINT_FORMAT}: it was written by another version of oilsph; start without --resume"
             ),
         });
     }
+    let file: CheckpointFile = bincode::deserialize(&bytes).map_err(unreadable)?;
     if file.case_json != case_json {
         return Err(OutputError::Checkpoint {
             path,

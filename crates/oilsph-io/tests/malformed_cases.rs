@@ -1286,6 +1286,28 @@ cfl = 1.5
         expect: &["wavemaker.depth", "positive"],
     },
 
+    // ---- [domain] exit rules (on the valid case)
+    domain_max_removed_above_one: Row {
+        text: VALID,
+        overrides: &["domain.max_removed=2.0"],
+        stage: Stage::Validate,
+        expect: &["domain.max_removed", "from 0 to 1", "got 2"],
+    },
+
+    domain_max_removed_nan: Row {
+        text: VALID,
+        overrides: &["domain.max_removed=nan"],
+        stage: Stage::Validate,
+        expect: &["domain.max_removed", "got NaN"],
+    },
+
+    domain_exit_unknown: Row {
+        text: VALID,
+        overrides: &["domain.exit=\"bounce\""],
+        stage: Stage::Parse,
+        expect: &["domain.exit", "bounce", "remove", "stop"],
+    },
+
     // ---- --set overrides (on the valid case)
     override_not_key_value: Row {
         text: VALID,

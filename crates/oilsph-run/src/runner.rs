@@ -321,7 +321,15 @@ pub struct Run {
     ended: Option<Status>,
     unstable_state: Option<PathBuf>,
     lock: Option<FolderLock>,
+    /// Print a warning for the fluid particles that leave the domain.
+    echo: bool,
+    /// The removed fluid particles already warned about.
+    removed_told: u64,
 }
+
+/// How many removed fluid particles [`Run::step`] warns about, one line each, before it
+/// leaves the rest to `run.json`.
+const REMOVED_WARNINGS: u64 = 10;
 
 impl Run {
     /// Sets `case` up to run into the folder `out` (locked while the run lives): a new run
@@ -378,8 +386,10 @@ impl Run {
             start_steps: sim.steps(),
             ended: None,
             unstable_state: None,
+            removed_told: sim.removed().count,
             sim,
             lock: Some(lock),
+            echo: opts.echo,
         })
     }
 
@@ -440,6 +450,12 @@ impl Run {
             self.unstable_state = Some(output.extra_snapshot(sim, UNSTABLE_FILE)?);
             self.ended = Some(Status::Unstable(e.to_string()));
             return Ok(self.ended.clone());
+        }
+        if sim.removed().count > self.removed_told {
+            if self.echo {
+                warn_removed(sim, self.removed_told);
+            }
+            self.removed_told = sim.removed().count;
         }
         let t = sim.time();
         if self.diags.due(t, end) {
@@ -611,6 +627,61 @@ pub fn execute(case: &LoadedCase, out: &Path, opts: RunOptions<'_>) -> anyhow::R
     run.finish(status, echo)
 }
 
+/// Warns about the fluid particles removed after the first `told`, up to
+/// [`REMOVED_WARNINGS`] in all.
+fn warn_removed(sim: &Simulation, told: u64) {
+    let r = sim.removed();
+    let names = &sim.params().phases;
+    let upto = r.count.min(REMOVED_WARNINGS) as usize;
+    for (k, e) in r.first.iter().enumerate().take(upto).skip(told as usize) {
+        let phase = names.get(e.phase as usize).map_or("?", |p| p.name.as_str());
+        eprintln!(
+            "warning: t = {:.4} s (step {}): {phase} particle {} left the domain through the {} at ({:.4}, {:.4}) m, {:.2} m/s, and was taken out of the run",
+            e.t,
+            e.step,
+            e.id,
+            e.side,
+            e.pos[0],
+            e.pos[1],
+            (e.vel[0] * e.vel[0] + e.vel[1] * e.vel[1]).sqrt(),
+        );
+        if k as u64 + 1 == REMOVED_WARNINGS {
+            eprintln!(
+                "warning: further fluid particles that leave the domain are counted in run.json (\"removed\"), without a line each"
+            );
+        }
+    }
+}
+
+/// The fluid particles taken out of the run for leaving the domain, for `run.json`.
+fn removed_json(sim: &Simulation) -> serde_json::Value {
+    let r = sim.removed();
+    let phases = &sim.params().phases;
+    let mut mass = serde_json::Map::new();
+    for (k, ph) in phases.iter().enumerate() {
+        mass.insert(
+            ph.name.clone(),
+            json!(r.mass.get(k).copied().unwrap_or(0.0)),
+        );
+    }
+    let fluid = sim.fluid_at_start();
+    json!({
+        "count": r.count,
+        "share_of_fluid": if fluid > 0 { r.count as f64 / fluid as f64 } else { 0.0 },
+        "max_share": sim.case.max_removed_share,
+        "mass_per_phase": mass,
+        "first": r.first.iter().map(|e| json!({
+            "id": e.id,
+            "phase": phases.get(e.phase as usize).map_or("?", |p| p.name.as_str()),
+            "t": e.t,
+            "step": e.step,
+            "pos": e.pos,
+            "vel": e.vel,
+            "side": e.side.name(),
+        })).collect::<Vec<_>>(),
+    })
+}
+
 fn write_run_json(
     case: &LoadedCase,
     sim: &Simulation,
@@ -674,6 +745,7 @@ fn write_run_json(
             "corrections": t.corrections,
         })).collect::<Vec<_>>(),
         "domain": {"min": [sim.case.domain_min.x, sim.case.domain_min.y], "max": [sim.case.domain_max.x, sim.case.domain_max.y]},
+        "removed": removed_json(sim),
         "h": params.h,
         "dx": params.dx,
         "simulated_time": sim.time(),

@@ -223,6 +223,10 @@ pub struct Case {
     pub domain_max: Vector,
     /// The period L = max.x − min.x (m) when the domain is periodic in x.
     pub period_x: Option<Real>,
+    /// What happens to a fluid particle that leaves the domain.
+    pub domain_exit: crate::case::DomainExit,
+    /// The most fluid particles that may leave (removed) before the run stops.
+    pub max_removed_share: Real,
     /// Physical parameters of the rate stage.
     pub params: SphParams,
     /// Fluid regions, in order (a later one wins where they overlap).
@@ -287,6 +291,8 @@ impl Case {
             domain_min,
             domain_max,
             period_x,
+            domain_exit: spec.domain.exit,
+            max_removed_share: spec.domain.max_removed,
             params: SphParams::default(),
             regions,
             still_level,
@@ -434,6 +440,13 @@ fn domain(case: &CaseSpec) -> Result<(Vector, Vector), CaseError> {
         "domain",
         format!("min {dmin:?} must be below max {dmax:?} in every direction"),
         "give domain.min and domain.max as the lower and upper corners in m",
+    )?;
+    let share = case.domain.max_removed;
+    check(
+        (0.0..=1.0).contains(&share),
+        "domain.max_removed",
+        format!("must be a share of the fluid particles from 0 to 1, got {share}"),
+        "e.g. max_removed = 0.01 (the default) stops the run once 1% of the fluid has left the domain",
     )?;
     Ok((vector(dmin), vector(dmax)))
 }
