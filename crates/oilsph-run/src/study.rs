@@ -1240,6 +1240,9 @@ pub struct VariantResult {
     pub steps: Option<u64>,
     /// Thin-plate corrections (see `oilsph_core::bodies`).
     pub thin_corrections: u64,
+    /// Fluid particles that left the domain and were taken out of the run (`run.json`'s
+    /// `removed`).
+    pub removed: u64,
 }
 
 fn table_path(v: &PlannedVariant, file: &Option<String>) -> PathBuf {
@@ -1354,6 +1357,10 @@ pub fn results(plan: &Plan) -> Vec<VariantResult> {
                 particles: v.particles,
                 steps: doc.as_ref().and_then(|d| d["steps_total"].as_u64()),
                 thin_corrections,
+                removed: doc
+                    .as_ref()
+                    .and_then(|d| d["removed"]["count"].as_u64())
+                    .unwrap_or(0),
             }
         })
         .collect()
@@ -1590,15 +1597,16 @@ pub fn report(plan: &Plan, pictures: bool) -> anyhow::Result<PathBuf> {
         }
     }
     // Timings.
-    md.push_str("\n## Runs\n\n| variant | particles | steps | wall time (s) | thin-plate corrections |\n|---|---|---|---|---|\n");
+    md.push_str("\n## Runs\n\n| variant | particles | steps | wall time (s) | thin-plate corrections | fluid particles removed |\n|---|---|---|---|---|---|\n");
     for r in &res {
         md.push_str(&format!(
-            "| {} | {} | {} | {} | {} |\n",
+            "| {} | {} | {} | {} | {} | {} |\n",
             r.name,
             r.particles,
             r.steps.map_or("–".into(), |s| s.to_string()),
             r.wall_seconds.map_or("–".into(), |w| format!("{w:.0}")),
-            r.thin_corrections
+            r.thin_corrections,
+            r.removed
         ));
     }
     let total: f64 = res.iter().filter_map(|r| r.wall_seconds).sum();
@@ -1647,6 +1655,7 @@ mod sweep_tests {
             particles: 0,
             steps: None,
             thin_corrections: 0,
+            removed: 0,
         }
     }
 

@@ -236,3 +236,41 @@ fn the_command_line_warns_and_run_json_counts_the_removed() {
     assert!(err.contains("left the domain"), "{err}");
     assert!(out_dir.join("unstable_last.vtu").exists());
 }
+
+#[test]
+fn a_study_reports_the_removed_particles_of_each_variant() {
+    let dir = common::scratch("splash_study");
+    let case = dir.join("splash.toml");
+    std::fs::write(&case, SPLASH).unwrap();
+    let file = dir.join("study.toml");
+    std::fs::write(
+        &file,
+        format!(
+            "base = \"{}\"\n[[variants]]\nname = \"thrown\"\n[[variants]]\nname = \"kept\"\nset = [\"fluid.1.velocity=[0.0, 0.0]\"]\n[[metrics]]\nname = \"ke\"\nfile = \"diagnostics.csv\"\ncolumn = \"kinetic_energy\"\n",
+            case.display()
+        ),
+    )
+    .unwrap();
+    let out = dir.join("out");
+    let o = common::oilsph()
+        .args(["study", "run", file.to_str().unwrap(), "--out"])
+        .arg(&out)
+        .args(["--quiet", "--no-pictures"])
+        .output()
+        .unwrap();
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let report = std::fs::read_to_string(out.join("report.md")).unwrap();
+    let row = |name: &str| {
+        report
+            .lines()
+            .find(|l| l.starts_with(&format!("| {name} |")) && l.matches('|').count() == 7)
+            .unwrap_or_else(|| panic!("no runs row for {name}:\n{report}"))
+            .to_string()
+    };
+    assert!(row("thrown").ends_with("| 4 |"), "{}", row("thrown"));
+    assert!(row("kept").ends_with("| 0 |"), "{}", row("kept"));
+    let metrics: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(out.join("metrics.json")).unwrap()).unwrap();
+    let text = metrics.to_string();
+    assert!(text.contains("\"removed\":4"), "{text}");
+}
