@@ -111,6 +111,48 @@ def test_numpy_views_share_memory_and_see_the_state_after_step(tmp_path):
     ke = 0.5 * (m[kind == 0] * (v[kind == 0] ** 2).sum(axis=1)).sum()
     assert abs(ke - d["kinetic_energy"][-1]) <= 1e-9 * ke
     assert sim.phases == ["water"] and len(sim.bodies) >= 1
+    assert sim.removed["count"] == 0 and sim.removed["mass_per_phase"] == {"water": 0.0}
+
+
+def test_a_particle_thrown_out_of_the_domain_is_removed_and_counted(tmp_path):
+    # A tank with a blob of 2 x 2 particles thrown out through the top of the domain.
+    path = tmp_path / "splash.toml"
+    path.write_text("""
+name = "splash"
+[domain]
+min = [-0.2, -0.2]
+max = [1.2, 1.2]
+max_removed = 0.1
+[resolution]
+dx = 0.05
+[[phases]]
+name = "water"
+rho0 = 1000.0
+c0 = 20.0
+[[fluid]]
+shape = "rectangle"
+phase = "water"
+min = [0.0, 0.0]
+max = [1.0, 0.4]
+[[fluid]]
+shape = "rectangle"
+phase = "water"
+min = [0.4, 1.0]
+max = [0.5, 1.1]
+velocity = [0.0, 20.0]
+[[walls]]
+points = [[0.0, 1.0], [0.0, 0.0], [1.0, 0.0], [1.0, 1.0]]
+[time]
+end = 0.05
+""")
+    case = oilsph.Case.load(path)
+    sim = oilsph.Simulation(case, out=tmp_path / "thrown", threads=1)
+    n = len(sim.particles)
+    assert sim.run() == "completed"
+    r = sim.removed
+    assert r["count"] == 4 and len(sim.particles) == n - 4
+    assert [e["side"] for e in r["first"]] == ["top"] * 4
+    assert abs(r["mass_per_phase"]["water"] - 4 * 1000.0 * 0.05 ** 2) < 1e-9
 
 
 def test_close_leaves_a_folder_the_cli_resumes(tmp_path):

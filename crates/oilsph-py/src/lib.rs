@@ -548,6 +548,16 @@ impl Simulation {
             .collect()
     }
 
+    /// The fluid particles that left the domain and were taken out of the run, as in
+    /// `run.json`: a dict with `count`, `share_of_fluid`, `max_share`, `mass_per_phase`
+    /// and `first` (the first hundred, each with `id`, `phase`, `t`, `step`, `pos`, `vel`
+    /// and `side`).
+    #[getter]
+    fn removed(&self, py: Python<'_>) -> PyResult<Py<PyAny>> {
+        let doc = oilsph_run::runner::removed_json(self.run.sim());
+        from_json(py, &doc.to_string())
+    }
+
     /// The particle fields as read-only numpy arrays that share the simulation's memory.
     #[getter]
     fn particles(slf: Bound<'_, Self>) -> Particles {

@@ -653,8 +653,9 @@ fn warn_removed(sim: &Simulation, told: u64) {
     }
 }
 
-/// The fluid particles taken out of the run for leaving the domain, for `run.json`.
-fn removed_json(sim: &Simulation) -> serde_json::Value {
+/// The fluid particles taken out of the run for leaving the domain, as in `run.json`'s
+/// `removed`.
+pub fn removed_json(sim: &Simulation) -> serde_json::Value {
     let r = sim.removed();
     let phases = &sim.params().phases;
     let mut mass = serde_json::Map::new();
