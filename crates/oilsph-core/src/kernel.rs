@@ -94,7 +94,9 @@ impl Kernel for WendlandC2 {
             return 0.0;
         }
         let a = 1.0 - 0.5 * q;
-        self.f_pre * a * a * a
+        // Two products side by side rather than three in a row: the kernel ends the
+        // longest chain of the pair loop (docs/performance.md).
+        (self.f_pre * a) * (a * a)
     }
 }
 

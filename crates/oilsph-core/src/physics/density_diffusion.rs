@@ -41,7 +41,10 @@ pub fn hydrostatic_difference(rho0: Real, gravity: Vector, r_ij: Vector, c0: Rea
 #[inline(always)]
 #[allow(clippy::too_many_arguments)]
 pub fn pair(delta_h_c0: Real, drho_ji: Real, r2: Real, f: Real, eta2: Real, vol_j: Real) -> Real {
-    -2.0 * delta_h_c0 * drho_ji * r2 * f / (r2 + eta2) * vol_j
+    // r²/(r² + η²) first: it needs only r², so its division runs beside the kernel's
+    // square root instead of after the kernel (docs/performance.md).
+    let q = r2 / (r2 + eta2);
+    -2.0 * delta_h_c0 * drho_ji * q * f * vol_j
 }
 
 /// Antuono's correction of the pair term, −δ h c0 (⟨∇ρ⟩_i + ⟨∇ρ⟩_j)·∇_i W_ij V_j

@@ -133,7 +133,7 @@ fn run(ctx: &Context) -> anyhow::Result<Outcome> {
         count.first().copied().unwrap_or(f64::NAN) - count.last().copied().unwrap_or(f64::NAN);
     metrics.push(Metric::at_most(
         "particles_lost",
-        "water particles at the start minus at the end (particles leaving the domain stop the run)",
+        "water particles at the start minus at the end (a particle leaving the domain is taken out of the run, and counts here)",
         lost,
         0.0,
         "",
