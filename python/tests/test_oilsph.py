@@ -116,36 +116,7 @@ def test_numpy_views_share_memory_and_see_the_state_after_step(tmp_path):
 
 def test_a_particle_thrown_out_of_the_domain_is_removed_and_counted(tmp_path):
     # A tank with a blob of 2 x 2 particles thrown out through the top of the domain.
-    path = tmp_path / "splash.toml"
-    path.write_text("""
-name = "splash"
-[domain]
-min = [-0.2, -0.2]
-max = [1.2, 1.2]
-max_removed = 0.1
-[resolution]
-dx = 0.05
-[[phases]]
-name = "water"
-rho0 = 1000.0
-c0 = 20.0
-[[fluid]]
-shape = "rectangle"
-phase = "water"
-min = [0.0, 0.0]
-max = [1.0, 0.4]
-[[fluid]]
-shape = "rectangle"
-phase = "water"
-min = [0.4, 1.0]
-max = [0.5, 1.1]
-velocity = [0.0, 20.0]
-[[walls]]
-points = [[0.0, 1.0], [0.0, 0.0], [1.0, 0.0], [1.0, 1.0]]
-[time]
-end = 0.05
-""")
-    case = oilsph.Case.load(path)
+    case = oilsph.Case.load(ROOT / "crates" / "oilsph" / "tests" / "data" / "splash.toml")
     sim = oilsph.Simulation(case, out=tmp_path / "thrown", threads=1)
     n = len(sim.particles)
     assert sim.run() == "completed"

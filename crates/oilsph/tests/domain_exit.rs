@@ -151,43 +151,15 @@ fn a_resume_after_a_removal_goes_on_bit_for_bit() {
     assert!(err.contains("removed"), "{err}");
 }
 
-/// A water tank with a small blob thrown upwards out of the top.
-const SPLASH: &str = r#"
-name = "splash"
-[domain]
-min = [-0.2, -0.2]
-max = [1.2, 1.2]
-max_removed = 0.1
-[resolution]
-dx = 0.05
-[[phases]]
-name = "water"
-rho0 = 1000.0
-c0 = 20.0
-[[fluid]]
-shape = "rectangle"
-phase = "water"
-min = [0.0, 0.0]
-max = [1.0, 0.4]
-[[fluid]]
-shape = "rectangle"
-phase = "water"
-min = [0.4, 1.0]
-max = [0.5, 1.1]
-velocity = [0.0, 20.0]
-[[walls]]
-points = [[0.0, 1.0], [0.0, 0.0], [1.0, 0.0], [1.0, 1.0]]
-[time]
-end = 0.05
-[output]
-interval = 0.01
-"#;
+/// A water tank with a small blob of 4 particles thrown upwards out of the top.
+fn splash_case() -> std::path::PathBuf {
+    common::root().join("crates/oilsph/tests/data/splash.toml")
+}
 
 #[test]
 fn the_command_line_warns_and_run_json_counts_the_removed() {
     let dir = common::scratch("splash");
-    let case = dir.join("splash.toml");
-    std::fs::write(&case, SPLASH).unwrap();
+    let case = splash_case();
     let out_dir = dir.join("out");
     let out = common::oilsph()
         .args([
@@ -240,8 +212,7 @@ fn the_command_line_warns_and_run_json_counts_the_removed() {
 #[test]
 fn a_study_reports_the_removed_particles_of_each_variant() {
     let dir = common::scratch("splash_study");
-    let case = dir.join("splash.toml");
-    std::fs::write(&case, SPLASH).unwrap();
+    let case = splash_case();
     let file = dir.join("study.toml");
     std::fs::write(
         &file,
