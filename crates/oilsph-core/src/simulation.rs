@@ -442,7 +442,7 @@ impl Side {
     /// The side a position outside the box `lo`–`hi` crossed (the farthest out, in units of
     /// the box, where it is outside on two).
     pub fn of(r: Vector, lo: Vector, hi: Vector) -> Side {
-        let size = (hi - lo).max(Vector::splat(Real::MIN_POSITIVE));
+        let size = hi - lo;
         let out = [
             ((lo.x - r.x) / size.x, Side::Left),
             ((r.x - hi.x) / size.x, Side::Right),
@@ -740,26 +740,41 @@ impl Simulation {
         self.check_state().map(|_| report)
     }
 
+    /// Whether particle `i` holds finite values.
+    fn finite(p: &Particles, i: usize) -> bool {
+        p.pos[i].is_finite() && p.vel[i].is_finite() && p.rho[i].is_finite()
+    }
+
+    /// Whether position `r` lies outside the domain.
+    fn outside(&self, r: Vector) -> bool {
+        r.cmplt(self.domain_min).any() || r.cmpgt(self.domain_max).any()
+    }
+
+    /// Whether particle `i` is one that [`Simulation::remove_escaped`] takes out.
+    fn escaped(&self, i: usize) -> bool {
+        let p = &self.particles;
+        p.kind[i] == Kind::Fluid && Self::finite(p, i) && self.outside(p.pos[i])
+    }
+
     fn check_state(&mut self) -> Result<(), Instability> {
-        loop {
-            let p = &self.particles;
-            let (lo, hi) = (self.domain_min, self.domain_max);
-            let bad = (0..p.len()).into_par_iter().find_first(|&i| {
-                let r = p.pos[i];
-                !(r.is_finite() && p.vel[i].is_finite() && p.rho[i].is_finite())
-                    || r.cmplt(lo).any()
-                    || r.cmpgt(hi).any()
-            });
-            let Some(i) = bad else { return Ok(()) };
-            let finite = p.pos[i].is_finite() && p.vel[i].is_finite() && p.rho[i].is_finite();
-            if !(finite
-                && p.kind[i] == Kind::Fluid
-                && self.case.domain_exit == crate::case::DomainExit::Remove)
-            {
-                return Err(self.instability_at(i));
-            }
+        let first_bad = |sim: &Self| {
+            let p = &sim.particles;
+            (0..p.len())
+                .into_par_iter()
+                .find_first(|&i| !Self::finite(p, i) || sim.outside(p.pos[i]))
+        };
+        let Some(mut i) = first_bad(self) else {
+            return Ok(());
+        };
+        if self.case.domain_exit == crate::case::DomainExit::Remove && self.escaped(i) {
             self.remove_escaped()?;
+            // What is left outside or non-finite cannot be removed.
+            match first_bad(self) {
+                Some(k) => i = k,
+                None => return Ok(()),
+            }
         }
+        Err(self.instability_at(i))
     }
 
     /// Takes every finite fluid particle outside the domain out of the run (keeping the
@@ -768,28 +783,19 @@ impl Simulation {
     fn remove_escaped(&mut self) -> Result<(), Instability> {
         let (lo, hi) = (self.domain_min, self.domain_max);
         let (t, step) = (self.time, self.integrator.steps);
-        let p = &self.particles;
-        let mut keep: Vec<u32> = Vec::with_capacity(p.len());
+        let mut keep: Vec<u32> = Vec::with_capacity(self.particles.len());
         let mut last = None;
-        for i in 0..p.len() {
-            let r = p.pos[i];
-            let escaped = p.kind[i] == Kind::Fluid
-                && r.is_finite()
-                && p.vel[i].is_finite()
-                && p.rho[i].is_finite()
-                && (r.cmplt(lo).any() || r.cmpgt(hi).any());
-            if !escaped {
+        for i in 0..self.particles.len() {
+            if !self.escaped(i) {
                 keep.push(i as u32);
                 continue;
             }
+            let p = &self.particles;
+            let r = p.pos[i];
             let side = Side::of(r, lo, hi);
             let removed = &mut self.removed;
             removed.count += 1;
-            let phase = p.phase[i] as usize;
-            if removed.mass.len() <= phase {
-                removed.mass.resize(phase + 1, 0.0);
-            }
-            removed.mass[phase] += p.mass[i];
+            removed.mass[p.phase[i] as usize] += p.mass[i];
             if removed.first.len() < Removed::KEPT {
                 removed.first.push(Escape {
                     id: p.id[i],
@@ -840,7 +846,7 @@ impl Simulation {
         let r = p.pos[i];
         let step = self.integrator.steps;
         let t = self.time;
-        if r.is_finite() && p.vel[i].is_finite() && p.rho[i].is_finite() {
+        if Self::finite(p, i) {
             Instability::LeftDomain {
                 id: p.id[i],
                 t,

@@ -643,7 +643,7 @@ fn warn_removed(sim: &Simulation, told: u64) {
             e.side,
             e.pos[0],
             e.pos[1],
-            (e.vel[0] * e.vel[0] + e.vel[1] * e.vel[1]).sqrt(),
+            oilsph_core::math::Vector::from_array(e.vel).length(),
         );
         if k as u64 + 1 == REMOVED_WARNINGS {
             eprintln!(
