@@ -36,11 +36,14 @@ class ExecutorError(OilsphError):
     """An executor that cannot be used (unknown, or Ray not installed)."""
 
 
-def plan(path, out=None):
+def plan(path, out=None, overrides=None):
     """Plans the study file ``path`` into ``out`` (default ``out/studies/<name>``) and
-    returns the plan as a dict (``name``, ``dir``, ``variants`` with their ``name``,
-    ``case_file``, ``out``, ``command``, ``particles``, ...)."""
-    return json.loads(_oilsph.study_plan(os.fspath(path), _fs(out)))
+    returns the plan as a dict (``name``, ``dir``, ``overrides``, ``variants`` with their
+    ``name``, ``case_file``, ``out``, ``command``, ``particles``, ...). ``overrides`` is a
+    list of ``"KEY=VALUE"`` applied to every variant after the study's own (as
+    ``oilsph study plan --set``), e.g. ``["resolution.dx=0.02"]`` for a coarse survey;
+    ``run``, ``report`` and ``states`` of the same folder take the same ones."""
+    return json.loads(_oilsph.study_plan(os.fspath(path), _fs(out), list(overrides or [])))
 
 
 def folder(path, out=None):
@@ -48,22 +51,22 @@ def folder(path, out=None):
     return os.fspath(out) if out is not None else str(_oilsph.study_folder(os.fspath(path)))
 
 
-def states(path, out=None):
+def states(path, out=None, overrides=None):
     """The state of each variant (``completed``, ``not run``, ``interrupted``,
     ``unstable``, ``failed``) as a dict by name, from the study folder."""
-    p = plan(path, out)
+    p = plan(path, out, overrides)
     return {name: state for name, state, _ in _oilsph.study_states(p["dir"])}
 
 
-def report(path, out=None, pictures=True):
+def report(path, out=None, pictures=True, overrides=None):
     """Writes the study's report (``report.md``, ``summary.csv``, plots and, unless
     ``pictures`` is False, pictures) and returns its path."""
-    p = plan(path, out)
+    p = plan(path, out, overrides)
     return str(_oilsph.study_report(p["dir"], pictures))
 
 
 def run(path, executor="local", address=None, out=None, jobs=1, threads=None, only=None,
-        pictures=True, write_report=True):
+        pictures=True, write_report=True, overrides=None):
     """Runs the variants of the study ``path`` that have not completed and returns
     ``{name: state}``.
 
@@ -71,8 +74,9 @@ def run(path, executor="local", address=None, out=None, jobs=1, threads=None, on
     ``threads`` (default: all cores), as ``oilsph study run --jobs``. ``executor="ray"``
     runs each variant as a Ray task with ``threads`` threads (default 1) and
     ``num_cpus=threads``, on the cluster at ``address`` (default: the one Ray finds, or a
-    local instance). ``only`` is a list of name patterns (``*`` for any characters). The
-    report is written at the end unless ``write_report`` is False.
+    local instance). ``only`` is a list of name patterns (``*`` for any characters);
+    ``overrides`` as in ``plan``. The report is written at the end unless ``write_report``
+    is False.
     """
     if executor not in EXECUTORS:
         raise ExecutorError(
@@ -82,7 +86,7 @@ def run(path, executor="local", address=None, out=None, jobs=1, threads=None, on
         # Ray's workers need not share this process's working directory: the plan's paths
         # are made absolute.
         where = os.path.abspath(where)
-    p = plan(path, where)
+    p = plan(path, where, overrides)
     only = list(only or [])
     if executor == "local":
         rows = _oilsph.study_run(p["dir"], jobs, threads, only)
@@ -178,6 +182,8 @@ def main(argv=None):
         s.add_argument("study")
         s.add_argument("--out")
         s.add_argument("--no-pictures", action="store_true")
+        s.add_argument("--dx", type=float)
+        s.add_argument("--set", action="append", default=[], metavar="KEY=VALUE")
         if name == "run":
             s.add_argument("--executor", choices=EXECUTORS, default="local")
             s.add_argument("--address")
@@ -185,19 +191,20 @@ def main(argv=None):
             s.add_argument("--threads", type=int)
             s.add_argument("--only", action="append", default=[])
     a = ap.parse_args(argv)
+    overrides = ([f"resolution.dx={a.dx!r}"] if a.dx is not None else []) + a.set
     try:
         if a.command == "plan":
-            p = plan(a.study, a.out)
+            p = plan(a.study, a.out, overrides)
             print(f"{p['name']}: {len(p['variants'])} variants planned in {p['dir']}")
             for v in p["variants"]:
                 print(f"  {v['name']:<28} {v['particles']} particles  {v['command']}")
             return 0
         if a.command == "report":
-            print(report(a.study, a.out, not a.no_pictures))
+            print(report(a.study, a.out, not a.no_pictures, overrides))
             return 0
         only = [x for o in a.only for x in o.split(",") if x]
         result = run(a.study, a.executor, a.address, a.out, a.jobs, a.threads, only,
-                     not a.no_pictures)
+                     not a.no_pictures, overrides=overrides)
         for name, state in result.items():
             print(f"{name}: {state}")
         print(os.path.join(folder(a.study, a.out), "report.md"))

@@ -5,6 +5,7 @@ The CLI binary is ``$OILSPH_BIN``, else ``target/release/oilsph`` (``cargo build
 --release`` makes it; ``.ci/run`` runs these tests after ``cargo test --release``).
 """
 
+import json
 import os
 import subprocess
 import sys
@@ -179,6 +180,21 @@ def test_a_study_runs_locally_from_python(tmp_path):
         oilsph.study.run(path, out=tmp_path / "local", only=["nothing*"])
 
 
+def test_study_overrides_apply_to_every_variant_after_the_study_s_own(tmp_path):
+    path = write_study(tmp_path)
+    plan = oilsph.study.plan(path, tmp_path / "coarse", overrides=["resolution.dx=0.04"])
+    assert plan["overrides"] == ["resolution.dx=0.04"]
+    for v in plan["variants"]:
+        assert v["overrides"][-1] == "resolution.dx=0.04"
+        assert "dx = 0.04" in open(v["case_file"]).read()
+    assert oilsph.study.main(["plan", str(path), "--out", str(tmp_path / "cli"), "--dx",
+                              "0.04", "--set", "time.end=0.01"]) == 0
+    plan = json.loads((tmp_path / "cli" / "plan.json").read_text())
+    assert plan["overrides"] == ["resolution.dx=0.04", "time.end=0.01"]
+    with pytest.raises(oilsph.StudyError, match="KEY=VALUE"):
+        oilsph.study.plan(path, tmp_path / "bad", overrides=["resolution"])
+
+
 def test_the_ray_executor_says_how_to_install_ray(tmp_path, monkeypatch):
     monkeypatch.setitem(sys.modules, "ray", None)
     with pytest.raises(oilsph.study.ExecutorError, match="pip install"):
@@ -222,10 +238,15 @@ def test_the_cli_runs_a_study_on_ray_through_python(tmp_path):
     path = write_study(tmp_path)
     env = dict(os.environ, OILSPH_PYTHON=sys.executable, RAY_ENABLE_UV_RUN_RUNTIME_ENV="0")
     r = subprocess.run([cli(), "study", "run", str(path), "--out", str(tmp_path / "cli_ray"),
-                        "--executor", "ray", "--no-pictures"], env=env, capture_output=True,
-                       text=True)
+                        "--executor", "ray", "--no-pictures", "--set", "time.end=0.02"],
+                       env=env, capture_output=True, text=True)
     assert r.returncode == 0, r.stderr
     assert (tmp_path / "cli_ray" / "summary.csv").read_text().count("completed") == 2
+    # The command line's overrides reach the Ray executor's plan and runs.
+    plan = json.loads((tmp_path / "cli_ray" / "plan.json").read_text())
+    assert plan["overrides"] == ["time.end=0.02"]
+    run = json.loads((tmp_path / "cli_ray" / "runs" / "alpha_low" / "run.json").read_text())
+    assert run["case"]["time"]["end"] == 0.02
     env["OILSPH_PYTHON"] = "/nonexistent/python"
     r = subprocess.run([cli(), "study", "run", str(path), "--executor", "ray"], env=env,
                        capture_output=True, text=True)

@@ -741,13 +741,19 @@ fn folder(py: Python<'_>, path: &Path, out: Option<PathBuf>) -> PyResult<PathBuf
     }
 }
 
-/// The plan of the study file `path` in `out` (default `out/studies/<name>`), as JSON text.
+/// The plan of the study file `path` in `out` (default `out/studies/<name>`), with
+/// `overrides` (`KEY=VALUE`) applied to every variant last, as JSON text.
 #[pyfunction]
-#[pyo3(signature = (path, out = None))]
-fn study_plan(py: Python<'_>, path: PathBuf, out: Option<PathBuf>) -> PyResult<String> {
+#[pyo3(signature = (path, out = None, overrides = Vec::new()))]
+fn study_plan(
+    py: Python<'_>,
+    path: PathBuf,
+    out: Option<PathBuf>,
+    overrides: Vec<String>,
+) -> PyResult<String> {
     let dir = folder(py, &path, out)?;
     let plan = py
-        .detach(|| study::plan(&path, &dir))
+        .detach(|| study::plan(&path, &dir, &overrides))
         .map_err(|e| to_py(py, e))?;
     serde_json::to_string(&plan).map_err(|e| OilsphError::new_err(e.to_string()))
 }

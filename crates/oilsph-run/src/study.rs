@@ -401,6 +401,9 @@ pub struct Plan {
     pub dir: PathBuf,
     /// The study as read.
     pub spec: StudySpec,
+    /// Overrides given with the plan (`--set`, `--dx`), applied to every variant last.
+    #[serde(default)]
+    pub overrides: Vec<String>,
     /// The variants, in order.
     pub variants: Vec<PlannedVariant>,
 }
@@ -617,7 +620,10 @@ fn expand(spec: &StudySpec, study_dir: &Path) -> Vec<Expanded> {
 
 /// Resolves and validates every variant of the study file `study` and writes the plan into
 /// the study folder `dir` (`plan.json`, `commands.txt`, `variants/<name>/case.toml`).
-pub fn plan(study: &Path, dir: &Path) -> anyhow::Result<Plan> {
+/// `overrides` (`KEY=VALUE`, as `oilsph run --set`) apply to every variant after the
+/// study's own, so that they win over them: `resolution.dx=0.02` makes a coarse survey of
+/// a study without editing it.
+pub fn plan(study: &Path, dir: &Path, overrides: &[String]) -> anyhow::Result<Plan> {
     let spec = load(study)?;
     let study_dir = study.parent().unwrap_or(Path::new("")).to_path_buf();
     let name = spec.name.clone().unwrap_or_else(|| {
@@ -672,9 +678,25 @@ pub fn plan(study: &Path, dir: &Path) -> anyhow::Result<Plan> {
             }
         }
     }
+    for (k, o) in overrides.iter().enumerate() {
+        if !o
+            .split_once('=')
+            .is_some_and(|(key, _)| !key.trim().is_empty())
+        {
+            return Err(bad(
+                format!("override {k} (--set {o})"),
+                format!("\"{o}\" is not KEY=VALUE"),
+                "give a dotted case key and a TOML value, e.g. --set resolution.dx=0.02",
+            )
+            .into());
+        }
+    }
     check_metrics(&spec, study)?;
     check_sweeps(&spec, study)?;
-    let expanded = expand(&spec, &study_dir);
+    let mut expanded = expand(&spec, &study_dir);
+    for e in &mut expanded {
+        e.2.extend(overrides.iter().cloned());
+    }
     let mut seen: Vec<&str> = Vec::new();
     for (n, ..) in &expanded {
         if seen.contains(&n.as_str()) {
@@ -753,6 +775,7 @@ pub fn plan(study: &Path, dir: &Path) -> anyhow::Result<Plan> {
         study_file: study.to_path_buf(),
         dir: dir.to_path_buf(),
         spec,
+        overrides: overrides.to_vec(),
         variants,
     };
     let json = serde_json::to_string_pretty(&plan)?;
@@ -1402,6 +1425,7 @@ pub fn report(plan: &Plan, pictures: bool) -> anyhow::Result<PathBuf> {
         "study": plan.name,
         "description": spec.description,
         "reference_source": spec.reference_source,
+        "overrides": plan.overrides,
         "metrics": spec.metrics,
         "variants": res,
     });
@@ -1419,6 +1443,14 @@ pub fn report(plan: &Plan, pictures: bool) -> anyhow::Result<PathBuf> {
         plan.study_file.display(),
         plan.variants.len()
     ));
+    if !plan.overrides.is_empty() {
+        let list: Vec<String> = plan.overrides.iter().map(|o| format!("`{o}`")).collect();
+        md.push_str(&format!(
+            "Planned with {} on every variant, after the study's own overrides: these results \
+             are of that variant of the study, not of the study file as it stands.\n\n",
+            list.join(", ")
+        ));
+    }
     md.push_str("| variant | status |");
     for m in &spec.metrics {
         let label = m.label.clone().unwrap_or_else(|| m.name.clone());

@@ -56,6 +56,27 @@ pub struct StudyArgs {
     /// Leave the pictures out of the report.
     #[arg(long)]
     pub no_pictures: bool,
+    /// Particle spacing dx (m) of every variant, as `--set resolution.dx=DX` (a coarse
+    /// survey of the study; give it a folder of its own with --out).
+    #[arg(long, allow_negative_numbers = true)]
+    pub dx: Option<f64>,
+    /// Override a case key (KEY=VALUE, as `oilsph run --set`) in every variant, after the
+    /// study's own overrides. Repeatable; `study run` and `study report` on the same folder
+    /// need the same ones.
+    #[arg(long = "set", value_name = "KEY=VALUE")]
+    pub set: Vec<String>,
+}
+
+impl StudyArgs {
+    /// All overrides as KEY=VALUE strings, the shortcut first.
+    pub fn overrides(&self) -> Vec<String> {
+        let mut v = Vec::new();
+        if let Some(dx) = self.dx {
+            v.push(format!("resolution.dx={}", toml_float(dx)));
+        }
+        v.extend(self.set.iter().cloned());
+        v
+    }
 }
 
 /// Arguments of `oilsph study run`.

@@ -23,7 +23,7 @@ fn folder(a: &StudyArgs) -> Result<PathBuf, i32> {
 
 fn plan(a: &StudyArgs) -> Result<study::Plan, i32> {
     let dir = folder(a)?;
-    study::plan(&a.study, &dir).map_err(|e| {
+    study::plan(&a.study, &dir, &a.overrides()).map_err(|e| {
         eprintln!("error: {e:#}");
         EXIT_INPUT
     })
@@ -154,13 +154,18 @@ pub(crate) fn run(c: &StudyCommand, threads: Option<usize>) -> i32 {
             }
             if flag.load(Ordering::SeqCst) {
                 eprintln!(
-                    "interrupted; the unfinished variants resume with: oilsph study run {}{}",
+                    "interrupted; the unfinished variants resume with: oilsph study run {}{}{}",
                     a.study.study.display(),
                     a.study
                         .out
                         .as_ref()
                         .map(|o| format!(" --out {}", o.display()))
-                        .unwrap_or_default()
+                        .unwrap_or_default(),
+                    a.study
+                        .overrides()
+                        .iter()
+                        .map(|o| format!(" --set '{o}'"))
+                        .collect::<String>()
                 );
                 return EXIT_INTERRUPTED;
             }
@@ -226,6 +231,9 @@ fn ray(a: &StudyRunArgs, threads: usize) -> i32 {
     }
     if a.study.no_pictures {
         cmd.arg("--no-pictures");
+    }
+    for o in a.study.overrides() {
+        cmd.arg(format!("--set={o}"));
     }
     cmd.args(["--threads", &threads.to_string()]);
     match cmd.status() {

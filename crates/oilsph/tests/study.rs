@@ -267,3 +267,112 @@ fn a_grid_study_runs_its_variants_whose_names_hold_equals_signs() {
         assert!(row.contains(",completed,"), "{row}");
     }
 }
+
+#[test]
+fn overrides_on_the_command_line_apply_to_every_variant_last() {
+    // `--dx` and `--set` change every variant after the study's own overrides (a coarse
+    // survey of a study without editing it), win over the grid's, and are named in the
+    // plan and the report; a folder planned with them is another plan without them.
+    let dir = scratch("study_overrides");
+    let file = dam_break_study(
+        &dir,
+        r#"set = ["resolution.dx=0.05", "time.end=0.01", "output.interval=0.005"]
+
+[grid]
+"physics.artificial_viscosity" = [0.02, 0.05]
+"#,
+    );
+    let out = dir.join("out");
+    let r = study_run(
+        &file,
+        &out,
+        &[
+            "--quiet",
+            "--no-pictures",
+            "--dx",
+            "0.04",
+            "--set",
+            "time.end=0.005",
+        ],
+    );
+    assert!(r.status.success(), "{}", String::from_utf8_lossy(&r.stderr));
+    let plan: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(out.join("plan.json")).unwrap()).unwrap();
+    assert_eq!(
+        plan["overrides"],
+        serde_json::json!(["resolution.dx=0.04", "time.end=0.005"])
+    );
+    for (name, alpha) in [
+        ("artificial_viscosity=0.02", 0.02),
+        ("artificial_viscosity=0.05", 0.05),
+    ] {
+        let doc: serde_json::Value = serde_json::from_str(
+            &std::fs::read_to_string(out.join("runs").join(name).join("run.json")).unwrap(),
+        )
+        .unwrap();
+        assert_eq!(doc["status"], "completed", "{name}");
+        assert_eq!(doc["case"]["resolution"]["dx"], 0.04, "{name}");
+        assert_eq!(doc["case"]["time"]["end"], 0.005, "{name}");
+        assert_eq!(
+            doc["case"]["physics"]["artificial_viscosity"], alpha,
+            "{name}"
+        );
+    }
+    let report = std::fs::read_to_string(out.join("report.md")).unwrap();
+    assert!(
+        report.contains("`resolution.dx=0.04`, `time.end=0.005`"),
+        "{report}"
+    );
+    let metrics = std::fs::read_to_string(out.join("metrics.json")).unwrap();
+    assert!(metrics.contains("time.end=0.005"), "{metrics}");
+    // Without them the same folder holds runs of other cases: none counts.
+    let r = run(&[
+        "study",
+        "report",
+        file.to_str().unwrap(),
+        "--out",
+        out.to_str().unwrap(),
+        "--no-pictures",
+    ]);
+    assert!(r.status.success(), "{}", String::from_utf8_lossy(&r.stderr));
+    let summary = std::fs::read_to_string(out.join("summary.csv")).unwrap();
+    assert_eq!(summary.matches(",not run,").count(), 2, "{summary}");
+    // A command-line override wins over the grid's value of the same key.
+    let r = run(&[
+        "study",
+        "plan",
+        file.to_str().unwrap(),
+        "--out",
+        dir.join("out2").to_str().unwrap(),
+        "--set",
+        "physics.artificial_viscosity=0.1",
+    ]);
+    assert!(r.status.success(), "{}", String::from_utf8_lossy(&r.stderr));
+    for name in ["artificial_viscosity=0.02", "artificial_viscosity=0.05"] {
+        let case = std::fs::read_to_string(dir.join("out2/variants").join(name).join("case.toml"))
+            .unwrap();
+        let doc: toml::Value = toml::from_str(&case).unwrap();
+        assert_eq!(
+            doc["physics"]["artificial_viscosity"].as_float(),
+            Some(0.1),
+            "{name}"
+        );
+    }
+    // Not KEY=VALUE: refused before anything is planned, naming the override.
+    let r = run(&[
+        "study",
+        "plan",
+        file.to_str().unwrap(),
+        "--out",
+        dir.join("out3").to_str().unwrap(),
+        "--set",
+        "resolution",
+    ]);
+    assert_eq!(r.status.code(), Some(2));
+    let err = String::from_utf8_lossy(&r.stderr);
+    assert!(
+        err.contains("--set resolution") && err.contains("KEY=VALUE") && err.contains("fix"),
+        "{err}"
+    );
+    assert!(!dir.join("out3/plan.json").exists());
+}
