@@ -679,9 +679,8 @@ pub fn plan(study: &Path, dir: &Path, overrides: &[String]) -> anyhow::Result<Pl
         }
     }
     for (k, o) in overrides.iter().enumerate() {
-        if !o
-            .split_once('=')
-            .is_some_and(|(key, _)| !key.trim().is_empty())
+        if o.split_once('=')
+            .is_none_or(|(key, _)| key.trim().is_empty())
         {
             return Err(bad(
                 format!("override {k} (--set {o})"),
