@@ -434,12 +434,9 @@ fn fix_for(message: &str) -> String {
     }
 }
 
-/// Sets the dotted `KEY` of `table` to `VALUE`; array elements are addressed by index
-/// (`phases.0.rho0`). Missing table keys are created. A key ending in `?` (`KEY?=VALUE`) is
-/// optional: where its path does not exist (an index beyond a list, a missing table above
-/// the last key), the override is skipped instead of refused (a study applies one override
-/// to variants with and without a boom).
-fn apply_override(table: &mut toml::Table, arg: &str) -> Result<(), (String, String)> {
+/// An override `KEY=VALUE` (or `KEY?=VALUE`) split into its dotted key, whether it is
+/// optional, and its value text, both trimmed; the error is (what is wrong, the fix).
+pub fn split_override(arg: &str) -> Result<(&str, bool, &str), (String, String)> {
     let Some((key, value)) = arg.split_once('=') else {
         return Err((
             "expected KEY=VALUE".into(),
@@ -451,13 +448,22 @@ fn apply_override(table: &mut toml::Table, arg: &str) -> Result<(), (String, Str
         Some(k) => (k.trim(), true),
         None => (key, false),
     };
-    let value = value.trim();
     if key.is_empty() {
         return Err((
             "the key is empty".into(),
             "write e.g. --set time.end=2.0".into(),
         ));
     }
+    Ok((key, optional, value.trim()))
+}
+
+/// Sets the dotted `KEY` of `table` to `VALUE`; array elements are addressed by index
+/// (`phases.0.rho0`). Missing table keys are created. A key ending in `?` (`KEY?=VALUE`) is
+/// optional: where its path does not exist (an index beyond a list, a missing table above
+/// the last key), the override is skipped instead of refused (a study applies one override
+/// to variants with and without a boom).
+fn apply_override(table: &mut toml::Table, arg: &str) -> Result<(), (String, String)> {
+    let (key, optional, value) = split_override(arg)?;
     let parsed: toml::Value = match format!("v = {value}").parse::<toml::Table>() {
         Ok(mut t) => t.remove("v").expect("parsed key"),
         Err(_) => toml::Value::String(value.to_string()),

@@ -679,14 +679,13 @@ pub fn plan(study: &Path, dir: &Path, overrides: &[String]) -> anyhow::Result<Pl
         }
     }
     for (k, o) in overrides.iter().enumerate() {
-        if o.split_once('=')
-            .is_none_or(|(key, _)| key.trim().is_empty())
-        {
-            return Err(bad(
-                format!("override {k} (--set {o})"),
-                format!("\"{o}\" is not KEY=VALUE"),
-                "give a dotted case key and a TOML value, e.g. --set resolution.dx=0.02",
-            )
+        if let Err((message, fix)) = case_file::split_override(o) {
+            return Err(StudyError {
+                file: study.to_path_buf(),
+                place: format!("override {k} (--set {o})"),
+                message,
+                fix,
+            }
             .into());
         }
     }

@@ -70,13 +70,19 @@ pub struct StudyArgs {
 impl StudyArgs {
     /// All overrides as KEY=VALUE strings, the shortcut first.
     pub fn overrides(&self) -> Vec<String> {
-        let mut v = Vec::new();
-        if let Some(dx) = self.dx {
-            v.push(format!("resolution.dx={}", toml_float(dx)));
-        }
-        v.extend(self.set.iter().cloned());
-        v
+        overrides(self.dx, None, &self.set)
     }
+}
+
+/// The shortcuts `--dx` and `--end-time` as KEY=VALUE overrides, then the `--set` ones.
+fn overrides(dx: Option<f64>, end_time: Option<f64>, set: &[String]) -> Vec<String> {
+    let shortcuts = [("resolution.dx", dx), ("time.end", end_time)];
+    let mut v: Vec<String> = shortcuts
+        .into_iter()
+        .filter_map(|(key, x)| x.map(|x| format!("{key}={}", toml_float(x))))
+        .collect();
+    v.extend(set.iter().cloned());
+    v
 }
 
 /// Arguments of `oilsph study run`.
@@ -173,15 +179,7 @@ pub struct CaseArgs {
 impl CaseArgs {
     /// All overrides as KEY=VALUE strings, the shortcuts first.
     pub fn overrides(&self) -> Vec<String> {
-        let mut v = Vec::new();
-        if let Some(dx) = self.dx {
-            v.push(format!("resolution.dx={}", toml_float(dx)));
-        }
-        if let Some(t) = self.end_time {
-            v.push(format!("time.end={}", toml_float(t)));
-        }
-        v.extend(self.set.iter().cloned());
-        v
+        overrides(self.dx, self.end_time, &self.set)
     }
 }
 
