@@ -41,9 +41,12 @@ def plan(path, out=None, overrides=None):
     returns the plan as a dict (``name``, ``dir``, ``overrides``, ``variants`` with their
     ``name``, ``case_file``, ``out``, ``command``, ``particles``, ...). ``overrides`` is a
     list of ``"KEY=VALUE"`` applied to every variant after the study's own (as
-    ``oilsph study plan --set``), e.g. ``["resolution.dx=0.02"]`` for a coarse survey;
-    ``run``, ``report`` and ``states`` of the same folder take the same ones."""
-    return json.loads(_oilsph.study_plan(os.fspath(path), _fs(out), list(overrides or [])))
+    ``oilsph study plan --set``), e.g. ``["resolution.dx=0.02"]`` for a coarse survey.
+    ``None`` (the default) takes those the folder was planned with, so that ``run``,
+    ``report`` and ``states`` of a coarse survey's folder stay coarse; ``[]`` plans the
+    study as written."""
+    given = None if overrides is None else list(overrides)
+    return json.loads(_oilsph.study_plan(os.fspath(path), _fs(out), given))
 
 
 def folder(path, out=None):
@@ -53,7 +56,8 @@ def folder(path, out=None):
 
 def states(path, out=None, overrides=None):
     """The state of each variant (``completed``, ``not run``, ``interrupted``,
-    ``unstable``, ``failed``) as a dict by name, from the study folder."""
+    ``unstable``, ``failed``, ``run of another case``) as a dict by name, from the study
+    folder."""
     p = plan(path, out, overrides)
     return {name: state for name, state, _ in _oilsph.study_states(p["dir"])}
 
@@ -184,6 +188,8 @@ def main(argv=None):
         s.add_argument("--no-pictures", action="store_true")
         s.add_argument("--dx", type=float)
         s.add_argument("--set", action="append", default=[], metavar="KEY=VALUE")
+        s.add_argument("--no-overrides", action="store_true",
+                       help="plan the study as written, without the folder's overrides")
         if name == "run":
             s.add_argument("--executor", choices=EXECUTORS, default="local")
             s.add_argument("--address")
@@ -192,6 +198,8 @@ def main(argv=None):
             s.add_argument("--only", action="append", default=[])
     a = ap.parse_args(argv)
     overrides = ([f"resolution.dx={a.dx!r}"] if a.dx is not None else []) + a.set
+    if not overrides and not a.no_overrides:
+        overrides = None  # those the folder was planned with
     try:
         if a.command == "plan":
             p = plan(a.study, a.out, overrides)

@@ -193,6 +193,17 @@ def test_study_overrides_apply_to_every_variant_after_the_study_s_own(tmp_path):
     assert plan["overrides"] == ["resolution.dx=0.04", "time.end=0.01"]
     with pytest.raises(oilsph.StudyError, match="KEY=VALUE"):
         oilsph.study.plan(path, tmp_path / "bad", overrides=["resolution"])
+    # Planned again without them, a folder keeps its overrides; [] plans the study as
+    # written, and the folder's runs (none here) would then be of another case.
+    assert oilsph.study.plan(path, tmp_path / "coarse")["overrides"] == ["resolution.dx=0.04"]
+    assert oilsph.study.main(["plan", str(path), "--out", str(tmp_path / "cli")]) == 0
+    plan = json.loads((tmp_path / "cli" / "plan.json").read_text())
+    assert plan["overrides"] == ["resolution.dx=0.04", "time.end=0.01"]
+    assert oilsph.study.plan(path, tmp_path / "coarse", overrides=[])["overrides"] == []
+    assert oilsph.study.main(["plan", str(path), "--out", str(tmp_path / "cli"),
+                              "--no-overrides"]) == 0
+    plan = json.loads((tmp_path / "cli" / "plan.json").read_text())
+    assert plan["overrides"] == []
 
 
 def test_the_ray_executor_says_how_to_install_ray(tmp_path, monkeypatch):

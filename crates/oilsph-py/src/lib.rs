@@ -742,18 +742,19 @@ fn folder(py: Python<'_>, path: &Path, out: Option<PathBuf>) -> PyResult<PathBuf
 }
 
 /// The plan of the study file `path` in `out` (default `out/studies/<name>`), with
-/// `overrides` (`KEY=VALUE`) applied to every variant last, as JSON text.
+/// `overrides` (`KEY=VALUE`) applied to every variant last (`None`: those the folder was
+/// planned with), as JSON text.
 #[pyfunction]
-#[pyo3(signature = (path, out = None, overrides = Vec::new()))]
+#[pyo3(signature = (path, out = None, overrides = None))]
 fn study_plan(
     py: Python<'_>,
     path: PathBuf,
     out: Option<PathBuf>,
-    overrides: Vec<String>,
+    overrides: Option<Vec<String>>,
 ) -> PyResult<String> {
     let dir = folder(py, &path, out)?;
     let plan = py
-        .detach(|| study::plan(&path, &dir, &overrides))
+        .detach(|| study::plan(&path, &dir, overrides.as_deref()))
         .map_err(|e| to_py(py, e))?;
     serde_json::to_string(&plan).map_err(|e| OilsphError::new_err(e.to_string()))
 }
@@ -816,10 +817,7 @@ fn study_run(
 }
 
 fn state_message(s: &study::VariantState) -> String {
-    match s {
-        study::VariantState::Unstable(m) | study::VariantState::Failed(m) => m.clone(),
-        _ => String::new(),
-    }
+    s.message().to_string()
 }
 
 /// Runs the one variant `name` of the study planned in the folder `dir` with `threads`

@@ -618,12 +618,29 @@ fn expand(spec: &StudySpec, study_dir: &Path) -> Vec<Expanded> {
     out
 }
 
+/// The overrides the study folder `dir` was planned with (its `plan.json`); none for a
+/// folder without a plan.
+pub fn planned_overrides(dir: &Path) -> Vec<String> {
+    std::fs::read_to_string(dir.join(PLAN_FILE))
+        .ok()
+        .and_then(|text| serde_json::from_str::<serde_json::Value>(&text).ok())
+        .and_then(|doc| serde_json::from_value(doc["overrides"].clone()).ok())
+        .unwrap_or_default()
+}
+
 /// Resolves and validates every variant of the study file `study` and writes the plan into
 /// the study folder `dir` (`plan.json`, `commands.txt`, `variants/<name>/case.toml`).
 /// `overrides` (`KEY=VALUE`, as `oilsph run --set`) apply to every variant after the
 /// study's own, so that they win over them: `resolution.dx=0.02` makes a coarse survey of
-/// a study without editing it.
-pub fn plan(study: &Path, dir: &Path, overrides: &[String]) -> anyhow::Result<Plan> {
+/// a study without editing it. `None` takes those the folder was planned with
+/// ([`planned_overrides`]), so that a folder of a coarse survey stays one when it is run
+/// again or reported; `Some(&[])` plans the study as written.
+pub fn plan(study: &Path, dir: &Path, overrides: Option<&[String]>) -> anyhow::Result<Plan> {
+    let overrides: Vec<String> = match overrides {
+        Some(o) => o.to_vec(),
+        None => planned_overrides(dir),
+    };
+    let overrides = overrides.as_slice();
     let spec = load(study)?;
     let study_dir = study.parent().unwrap_or(Path::new("")).to_path_buf();
     let name = spec.name.clone().unwrap_or_else(|| {
@@ -982,6 +999,9 @@ pub enum VariantState {
     Unstable(String),
     /// Could not run (the message).
     Failed(String),
+    /// Its folder holds a run of another case (the study, its case files or the overrides
+    /// changed since): what differs. The next run starts it again.
+    OtherCase(String),
 }
 
 impl VariantState {
@@ -993,6 +1013,15 @@ impl VariantState {
             VariantState::Completed => "completed",
             VariantState::Unstable(_) => "unstable",
             VariantState::Failed(_) => "failed",
+            VariantState::OtherCase(_) => "run of another case",
+        }
+    }
+
+    /// What went wrong, or what differs (empty for the other states).
+    pub fn message(&self) -> &str {
+        match self {
+            VariantState::Unstable(m) | VariantState::Failed(m) | VariantState::OtherCase(m) => m,
+            _ => "",
         }
     }
 }
@@ -1011,12 +1040,14 @@ pub fn state_of(v: &PlannedVariant) -> VariantState {
         return VariantState::Pending;
     };
     // A run of another case (the plan changed) does not count.
-    let same = case_file::load(&v.case_file, &[])
+    let Some(spec) = case_file::load(&v.case_file, &[])
         .ok()
         .and_then(|c| serde_json::to_value(&c.spec).ok())
-        .is_some_and(|spec| doc["case"] == spec);
-    if !same {
+    else {
         return VariantState::Pending;
+    };
+    if doc["case"] != spec {
+        return VariantState::OtherCase(case_differences(&doc["case"], &spec));
     }
     match doc["status"].as_str() {
         Some("completed") => VariantState::Completed,
@@ -1026,6 +1057,71 @@ pub fn state_of(v: &PlannedVariant) -> VariantState {
         }
         _ => VariantState::Pending,
     }
+}
+
+/// The keys in which the case of a run (`ran`, as `run.json` records it) differs from the
+/// planned one, the first few with both values: `resolution.dx = 0.02 in the run, 0.01 in
+/// the plan`.
+fn case_differences(ran: &serde_json::Value, planned: &serde_json::Value) -> String {
+    fn walk(
+        path: &str,
+        a: &serde_json::Value,
+        b: &serde_json::Value,
+        out: &mut Vec<(String, String, String)>,
+    ) {
+        use serde_json::Value;
+        let key = |k: &str| {
+            if path.is_empty() {
+                k.to_string()
+            } else {
+                format!("{path}.{k}")
+            }
+        };
+        match (a, b) {
+            (Value::Object(x), Value::Object(y)) => {
+                let mut keys: Vec<&String> = x.keys().chain(y.keys()).collect();
+                keys.sort();
+                keys.dedup();
+                for k in keys {
+                    let null = Value::Null;
+                    walk(
+                        &key(k),
+                        x.get(k).unwrap_or(&null),
+                        y.get(k).unwrap_or(&null),
+                        out,
+                    );
+                }
+            }
+            (Value::Array(x), Value::Array(y)) if x.len() == y.len() => {
+                for (k, (p, q)) in x.iter().zip(y).enumerate() {
+                    walk(&key(&k.to_string()), p, q, out);
+                }
+            }
+            _ if a != b => {
+                let show = |v: &Value| match v {
+                    Value::Null => "absent".to_string(),
+                    v => v.to_string(),
+                };
+                out.push((path.to_string(), show(a), show(b)));
+            }
+            _ => {}
+        }
+    }
+    const SHOWN: usize = 3;
+    let mut diffs = Vec::new();
+    walk("", ran, planned, &mut diffs);
+    let mut text: Vec<String> = diffs
+        .iter()
+        .take(SHOWN)
+        .map(|(k, a, b)| format!("{k} = {a} in the run, {b} in the plan"))
+        .collect();
+    if diffs.len() > SHOWN {
+        text.push(format!("{} more", diffs.len() - SHOWN));
+    }
+    if text.is_empty() {
+        text.push("the case".into());
+    }
+    text.join("; ")
 }
 
 /// Progress of a whole study.
@@ -1482,12 +1578,23 @@ pub fn report(plan: &Plan, pictures: bool) -> anyhow::Result<PathBuf> {
         .collect();
     if !trouble.is_empty() {
         md.push_str("\n**Not completed:**\n\n");
-        for r in trouble {
-            let why = match &r.state {
-                VariantState::Unstable(m) | VariantState::Failed(m) => format!(": {m}"),
-                _ => String::new(),
+        for r in &trouble {
+            let why = match r.state.message() {
+                "" => String::new(),
+                m => format!(": {m}"),
             };
             md.push_str(&format!("- `{}`: {}{why}\n", r.name, r.state.word()));
+        }
+        if trouble
+            .iter()
+            .any(|r| matches!(r.state, VariantState::OtherCase(_)))
+        {
+            md.push_str(
+                "\nA run of another case does not count: its folder holds a run of the variant \
+                 as it was planned before (another study file, case file or `--set`/`--dx`). \
+                 Plan the folder as those runs were made to report them, or run the study \
+                 again to replace them.\n",
+            );
         }
     }
     let notes: Vec<(&str, &str)> = plan
@@ -1785,7 +1892,30 @@ mod sweep_tests {
 
 #[cfg(test)]
 mod tests {
-    use super::matches;
+    use super::{case_differences, matches};
+
+    #[test]
+    fn a_run_of_another_case_names_what_differs() {
+        let ran = serde_json::json!({
+            "resolution": {"dx": 0.02},
+            "fluid": [{"max": [12.0, 0.8]}],
+            "physics": {"artificial_viscosity": 0.02},
+        });
+        let planned = serde_json::json!({
+            "resolution": {"dx": 0.01},
+            "fluid": [{"max": [6.0, 0.8]}],
+            "physics": {"artificial_viscosity": 0.02, "shepard_every": 30},
+        });
+        assert_eq!(
+            case_differences(&ran, &planned),
+            "fluid.0.max.0 = 12.0 in the run, 6.0 in the plan; \
+             physics.shepard_every = absent in the run, 30 in the plan; \
+             resolution.dx = 0.02 in the run, 0.01 in the plan"
+        );
+        let more = serde_json::json!({"a": 1, "b": 2, "c": 3, "d": 4, "e": 5});
+        let text = case_differences(&more, &serde_json::json!({}));
+        assert!(text.ends_with("; 2 more"), "{text}");
+    }
 
     #[test]
     fn name_patterns() {

@@ -61,16 +61,26 @@ pub struct StudyArgs {
     #[arg(long, allow_negative_numbers = true)]
     pub dx: Option<f64>,
     /// Override a case key (KEY=VALUE, as `oilsph run --set`) in every variant, after the
-    /// study's own overrides. Repeatable; `study run` and `study report` on the same folder
-    /// need the same ones.
+    /// study's own overrides. Repeatable. Without --set and --dx, a folder planned with
+    /// overrides keeps them (see --no-overrides).
     #[arg(long = "set", value_name = "KEY=VALUE")]
     pub set: Vec<String>,
+    /// Plan the study as written, without the overrides the folder was planned with.
+    #[arg(long, conflicts_with_all = ["set", "dx"])]
+    pub no_overrides: bool,
 }
 
 impl StudyArgs {
     /// All overrides as KEY=VALUE strings, the shortcut first.
     pub fn overrides(&self) -> Vec<String> {
         overrides(self.dx, None, &self.set)
+    }
+
+    /// The overrides to plan with: those given, none with --no-overrides, or `None` for
+    /// those the folder was planned with.
+    pub fn planned(&self) -> Option<Vec<String>> {
+        let given = self.overrides();
+        (self.no_overrides || !given.is_empty()).then_some(given)
     }
 }
 

@@ -23,10 +23,20 @@ fn folder(a: &StudyArgs) -> Result<PathBuf, i32> {
 
 fn plan(a: &StudyArgs) -> Result<study::Plan, i32> {
     let dir = folder(a)?;
-    study::plan(&a.study, &dir, &a.overrides()).map_err(|e| {
+    let given = a.planned();
+    let p = study::plan(&a.study, &dir, given.as_deref()).map_err(|e| {
         eprintln!("error: {e:#}");
         EXIT_INPUT
-    })
+    })?;
+    if given.is_none() && !p.overrides.is_empty() {
+        let list: Vec<String> = p.overrides.iter().map(|o| format!("--set {o}")).collect();
+        eprintln!(
+            "note: {} keeps the overrides it was planned with: {} (--no-overrides plans the study as written)",
+            dir.display(),
+            list.join(" ")
+        );
+    }
+    Ok(p)
 }
 
 /// One bar per running variant under a bar of the whole study.
@@ -234,6 +244,9 @@ fn ray(a: &StudyRunArgs, threads: usize) -> i32 {
     }
     for o in a.study.overrides() {
         cmd.arg(format!("--set={o}"));
+    }
+    if a.study.no_overrides {
+        cmd.arg("--no-overrides");
     }
     cmd.args(["--threads", &threads.to_string()]);
     match cmd.status() {

@@ -325,18 +325,48 @@ fn overrides_on_the_command_line_apply_to_every_variant_last() {
     );
     let metrics = std::fs::read_to_string(out.join("metrics.json")).unwrap();
     assert!(metrics.contains("time.end=0.005"), "{metrics}");
-    // Without them the same folder holds runs of other cases: none counts.
-    let r = run(&[
-        "study",
-        "report",
-        file.to_str().unwrap(),
-        "--out",
-        out.to_str().unwrap(),
-        "--no-pictures",
-    ]);
-    assert!(r.status.success(), "{}", String::from_utf8_lossy(&r.stderr));
+    // Reported again without them, the folder keeps the overrides it was planned with,
+    // and says so.
+    let report_again = |extra: &[&str]| {
+        let mut args = vec![
+            "study",
+            "report",
+            file.to_str().unwrap(),
+            "--out",
+            out.to_str().unwrap(),
+            "--no-pictures",
+        ];
+        args.extend_from_slice(extra);
+        let r = run(&args);
+        assert!(r.status.success(), "{}", String::from_utf8_lossy(&r.stderr));
+        r
+    };
+    let r = report_again(&[]);
+    let err = String::from_utf8_lossy(&r.stderr);
+    assert!(
+        err.contains("keeps the overrides") && err.contains("--set resolution.dx=0.04"),
+        "{err}"
+    );
     let summary = std::fs::read_to_string(out.join("summary.csv")).unwrap();
-    assert_eq!(summary.matches(",not run,").count(), 2, "{summary}");
+    assert_eq!(summary.matches(",completed,").count(), 2, "{summary}");
+    // Planned as written instead, the folder holds runs of another case: none counts, and
+    // the report says what differs.
+    report_again(&["--no-overrides"]);
+    let summary = std::fs::read_to_string(out.join("summary.csv")).unwrap();
+    assert_eq!(
+        summary.matches(",run of another case,").count(),
+        2,
+        "{summary}"
+    );
+    let report = std::fs::read_to_string(out.join("report.md")).unwrap();
+    assert!(
+        report.contains("resolution.dx = 0.04 in the run, 0.05 in the plan")
+            && report.contains("time.end = 0.005 in the run, 0.01 in the plan"),
+        "{report}"
+    );
+    let plan: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(out.join("plan.json")).unwrap()).unwrap();
+    assert_eq!(plan["overrides"], serde_json::json!([]));
     // A command-line override wins over the grid's value of the same key.
     let r = run(&[
         "study",
