@@ -30,6 +30,9 @@ pub enum Style {
     Line,
     /// A circle at every point.
     Markers,
+    /// A polyline with a filled circle at every point (few points, each one a result: a
+    /// study's sweep).
+    LineMarkers,
 }
 
 /// One curve or point set.
@@ -50,6 +53,15 @@ impl Series {
             label: label.into(),
             points,
             style: Style::Line,
+        }
+    }
+
+    /// A line through `points` with a marker at each.
+    pub fn line_markers(label: impl Into<String>, points: Vec<(f64, f64)>) -> Self {
+        Self {
+            label: label.into(),
+            points,
+            style: Style::LineMarkers,
         }
     }
 
@@ -199,7 +211,7 @@ fn legend_corner(spec: &PlotSpec, xr: (f64, f64), yr: (f64, f64)) -> SeriesLabel
     for s in &spec.series {
         match s.style {
             Style::Markers => pts.extend(s.points.iter().copied()),
-            Style::Line => {
+            Style::Line | Style::LineMarkers => {
                 pts.extend(s.points.first().copied());
                 for seg in s.points.windows(2) {
                     let (a, b) = (seg[0], seg[1]);
@@ -325,6 +337,24 @@ pub fn render_png(path: &Path, spec: &PlotSpec) -> Result<Vec<u8>, PlotError> {
                         .legend(move |(x, y)| {
                             PathElement::new(vec![(x, y), (x + 24, y)], colour.stroke_width(2))
                         });
+                }
+                Style::LineMarkers => {
+                    let style = colour.stroke_width(2);
+                    chart
+                        .draw_series(LineSeries::new(pts.iter().copied(), style))
+                        .map_err(|e| draw_err(&e))?
+                        .label(&s.label)
+                        .legend(move |(x, y)| {
+                            EmptyElement::at((x, y))
+                                + PathElement::new(vec![(0, 0), (24, 0)], colour.stroke_width(2))
+                                + Circle::new((12, 0), 4, colour.filled())
+                        });
+                    chart
+                        .draw_series(
+                            pts.into_iter()
+                                .map(move |p| Circle::new(p, 5, colour.filled())),
+                        )
+                        .map_err(|e| draw_err(&e))?;
                 }
                 Style::Markers => {
                     // Smaller markers for dense scatters.
@@ -482,6 +512,39 @@ mod tests {
         assert_eq!(decimals((0.0, 1.0)), 1);
         assert_eq!(decimals((0.497, 0.5032)), 4);
         assert_eq!(decimals((0.0, 1000.0)), 0);
+    }
+
+    /// Decoded RGB pixels of `spec`.
+    fn pixels(spec: &PlotSpec) -> Vec<u8> {
+        let bytes = render_png(Path::new("x.png"), spec).unwrap();
+        let mut reader = png::Decoder::new(std::io::Cursor::new(&bytes))
+            .read_info()
+            .unwrap();
+        let mut img = vec![0; reader.output_buffer_size()];
+        reader.next_frame(&mut img).unwrap();
+        img
+    }
+
+    #[test]
+    fn line_markers_mark_every_point() {
+        // Three points on one straight line: the markers add colour beside the line at each
+        // of them, so the plot has more of the series' colour than the plain line.
+        let pts = vec![(0.0, 0.0), (1.0, 1.0), (2.0, 2.0)];
+        let plot = |series| PlotSpec {
+            title: String::new(),
+            x_label: String::new(),
+            y_label: String::new(),
+            series: vec![series],
+        };
+        let blue = |img: &[u8]| {
+            img.chunks(3)
+                .filter(|c| c[0] < 60 && (100..130).contains(&c[1]) && c[2] > 150)
+                .count()
+        };
+        let line = blue(&pixels(&plot(Series::line("", pts.clone()))));
+        let marked = blue(&pixels(&plot(Series::line_markers("", pts))));
+        // Three filled circles of radius 5 px add about 3 × 60 pixels off the line.
+        assert!(marked > line + 100, "{marked} against {line}");
     }
 
     #[test]

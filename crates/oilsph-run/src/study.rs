@@ -1668,7 +1668,7 @@ pub fn report(plan: &Plan, pictures: bool) -> anyhow::Result<PathBuf> {
             series: lines
                 .iter()
                 .map(|(label, pts)| {
-                    Series::line(
+                    Series::line_markers(
                         label.clone(),
                         pts.iter().copied().filter(|p| p.1.is_finite()).collect(),
                     )
