@@ -19,7 +19,12 @@
 //!   U_c = ½ √(g′ R_c) (Collins 1965; Davies & Taylor 1950 in 2D), R_c the radius of
 //!   curvature of the cap, fitted to the top of the oil in every snapshot of the same
 //!   window ([`cap_radius`]), within 10%; ½ √(g′ R) with the initial radius is reported too;
-//! - `xc_asymmetry`: |x_c − x_centre| until the end of the steady window, at most 0.02 R.
+//! - `xc_asymmetry`: |x_c − x_centre| until the end of the steady window, at most 0.02 R;
+//! - information: `water_slide` and `oil_slide`, how fast the water and the oil move
+//!   along the cap relative to it, k U sin θ ([`interface_slide`]; the law assumes k_w = 2,
+//!   k_o = 0), and `cap_bernoulli_speed`, the speed at which Bernoulli's balance at the nose
+//!   holds with them ([`Plume::bernoulli_speed`]): where it meets the top's speed, the cap
+//!   obeys Bernoulli with the flow it has.
 //!
 //! Needs the diagnostics columns `t`, `oil_ymax`, `oil_xc` and the snapshots.
 
@@ -54,6 +59,8 @@ pub const CAP_TOLERANCE: f64 = 0.10;
 /// The cap is fitted to the top of the oil within this fraction of R below its highest
 /// point.
 pub const CAP_DEPTH: f64 = 0.5;
+/// The angles from the top (degrees) over which [`interface_slide`] measures the slide.
+pub const SLIDE_ANGLES: (f64, f64) = (10.0, 45.0);
 
 /// The plume set-up, from the case.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -77,6 +84,19 @@ pub struct Plume {
 }
 
 impl Plume {
+    /// The speed (m/s) at which Bernoulli's balance at the nose of a cap of radius `r_c`
+    /// holds when the water slides past it at k_w U sin θ and the oil inside at k_o U sin θ:
+    /// (ρ_w − ρ_o) g R_c = (ρ_w k_w² − ρ_o k_o²) U², which with k_w = 2 and k_o = 0 is the
+    /// cap law ½ √(g′ R_c). NaN when the slides give no positive denominator.
+    pub fn bernoulli_speed(&self, r_c: f64, k_w: f64, k_o: f64) -> f64 {
+        let den = self.rho_w * k_w * k_w - self.rho_o * k_o * k_o;
+        if den > 0.0 {
+            ((self.rho_w - self.rho_o) * self.g * r_c / den).sqrt()
+        } else {
+            f64::NAN
+        }
+    }
+
     /// From the case: the oil circle, the water rectangle, the phases and gravity.
     pub fn from_case(case: &LoadedCase) -> anyhow::Result<Self> {
         let oil = region(case, "oil", ShapeKind::Circle)?;
@@ -186,6 +206,22 @@ pub fn slope(c: &Curve, a: f64, b: f64) -> f64 {
 /// 1976), whose radius is R_c. `None` with fewer than 5 columns or a cap that is not
 /// convex (the circle's centre above the top).
 pub fn cap_radius(pos: &[[f64; 2]], dx: f64, depth: f64) -> Option<f64> {
+    cap_circle(pos, dx, depth).map(|c| c.r)
+}
+
+/// A fitted circle: centre (m) and radius (m).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Circle {
+    /// Centre x.
+    pub x: f64,
+    /// Centre y.
+    pub y: f64,
+    /// Radius.
+    pub r: f64,
+}
+
+/// The circle of [`cap_radius`], with its centre.
+pub fn cap_circle(pos: &[[f64; 2]], dx: f64, depth: f64) -> Option<Circle> {
     let mut cols: std::collections::BTreeMap<i64, f64> = std::collections::BTreeMap::new();
     for &[x, y] in pos {
         let k = (x / dx).floor() as i64;
@@ -223,7 +259,55 @@ pub fn cap_radius(pos: &[[f64; 2]], dx: f64, depth: f64) -> Option<f64> {
     let (cu, cw) = (-0.5 * d, -0.5 * e);
     let r2 = cu * cu + cw * cw - f;
     // A cap: the centre lies below the top.
-    (r2 > 0.0 && cw < 0.0).then(|| r2.sqrt())
+    (r2 > 0.0 && cw < 0.0).then(|| Circle {
+        x: x0 + cu,
+        y: y0 + cw,
+        r: r2.sqrt(),
+    })
+}
+
+/// How fast the water and the oil slide along the cap: k_w and k_o such that the fluid
+/// next to the interface moves along it at k U sin θ relative to the cap (θ from the top,
+/// U the cap's rise speed), the least-squares fit over the particles at 10°–45° from the
+/// top and between 0.5 and 2.5 dx outside the fitted circle (water, `k_w`) or inside it
+/// (oil, `k_o`). Potential flow past a circle with the inside at rest, the flow of the
+/// cap-bubble law, has k_w = 2 (1 + R²/r² at radius r) and k_o = 0. `None` when a side has
+/// no particle or U is not positive.
+pub fn interface_slide(
+    pos: &[[f64; 2]],
+    vel: &[[f64; 2]],
+    oil: &[bool],
+    cap: Circle,
+    u: f64,
+    dx: f64,
+) -> Option<(f64, f64)> {
+    if u.is_nan() || u <= 0.0 {
+        return None;
+    }
+    let (lo, hi) = (SLIDE_ANGLES.0.to_radians(), SLIDE_ANGLES.1.to_radians());
+    // (Σ u_t sin θ, Σ sin² θ) for the water [0] and the oil [1].
+    let mut sums = [(0.0, 0.0); 2];
+    for ((&[x, y], &[vx, vy]), &is_oil) in pos.iter().zip(vel).zip(oil) {
+        let (rx, ry) = (x - cap.x, y - cap.y);
+        let d = rx.hypot(ry);
+        let theta = rx.atan2(ry);
+        if !(lo..=hi).contains(&theta.abs()) {
+            continue;
+        }
+        let gap = if is_oil { cap.r - d } else { d - cap.r };
+        if !(0.5 * dx..=2.5 * dx).contains(&gap) {
+            continue;
+        }
+        // Along the cap, away from the top: (±cos θ, −sin |θ|) on the side of x.
+        let (tx, ty) = (theta.signum() * theta.cos(), -theta.abs().sin());
+        let slide = vx * tx + (vy - u) * ty;
+        let st = theta.abs().sin();
+        let s = &mut sums[usize::from(is_oil)];
+        s.0 += slide * st;
+        s.1 += st * st;
+    }
+    let k = |(a, b): (f64, f64)| (b > 0.0).then(|| a / (u * b));
+    Some((k(sums[0])?, k(sums[1])?))
 }
 
 /// Compares the diagnostics `diag` with the law (a pure function of the table).
@@ -315,20 +399,99 @@ pub fn metrics(e: &Evaluation, p: &Plume, r_c: f64) -> Vec<Metric> {
     ]
 }
 
-/// The fitted cap radius of every snapshot in the steady window: (t, R_c).
-fn cap_radii(run: &crate::ShippedRun, p: &Plume, dx: f64) -> anyhow::Result<Vec<(f64, f64)>> {
+/// One snapshot of the steady window: its time, the fitted cap and, where measured, the
+/// slides (k_w, k_o) along it ([`interface_slide`]).
+#[derive(Clone, Copy, Debug)]
+struct CapSample {
+    t: f64,
+    cap: Circle,
+    slide: Option<(f64, f64)>,
+}
+
+/// The fitted cap of every snapshot in the steady window, with the slides along it
+/// relative to a cap rising at `u` (m/s).
+fn cap_samples(
+    run: &crate::ShippedRun,
+    p: &Plume,
+    dx: f64,
+    u: f64,
+) -> anyhow::Result<Vec<CapSample>> {
     let oil = crate::phase_index(&run.case, "oil")? as u8;
     let states = crate::snapshot_states(run, STEADY.0, STEADY.1.min(p.window_end()))?;
     Ok(states
         .iter()
         .filter_map(|s| {
-            let pos: Vec<[f64; 2]> = (0..s.len())
-                .filter(|&i| s.is_fluid(i) && s.phase[i] == oil)
-                .map(|i| s.pos[i])
+            let fluid: Vec<usize> = (0..s.len()).filter(|&i| s.is_fluid(i)).collect();
+            let is_oil: Vec<bool> = fluid.iter().map(|&i| s.phase[i] == oil).collect();
+            let pos: Vec<[f64; 2]> = fluid.iter().map(|&i| s.pos[i]).collect();
+            let vel: Vec<[f64; 2]> = fluid.iter().map(|&i| s.vel[i]).collect();
+            let oil_pos: Vec<[f64; 2]> = pos
+                .iter()
+                .zip(&is_oil)
+                .filter(|q| *q.1)
+                .map(|q| *q.0)
                 .collect();
-            cap_radius(&pos, dx, CAP_DEPTH * p.r).map(|r| (s.time, r))
+            let cap = cap_circle(&oil_pos, dx, CAP_DEPTH * p.r)?;
+            Some(CapSample {
+                t: s.time,
+                cap,
+                slide: interface_slide(&pos, &vel, &is_oil, cap, u, dx),
+            })
         })
         .collect())
+}
+
+/// The information metrics of the slides along the cap: their means over the snapshots
+/// that have them and the mean speed of Bernoulli's balance with them; none without such a
+/// snapshot.
+fn slide_metrics(samples: &[CapSample], p: &Plume, rise_speed: f64) -> Vec<Metric> {
+    let with: Vec<(f64, f64, f64)> = samples
+        .iter()
+        .filter_map(|s| s.slide.map(|(kw, ko)| (s.cap.r, kw, ko)))
+        .collect();
+    if with.is_empty() {
+        return Vec::new();
+    }
+    let n = with.len() as f64;
+    let k_w = with.iter().map(|q| q.1).sum::<f64>() / n;
+    let k_o = with.iter().map(|q| q.2).sum::<f64>() / n;
+    let speeds: Vec<f64> = with
+        .iter()
+        .map(|&(r, kw, ko)| p.bernoulli_speed(r, kw, ko))
+        .filter(|v| v.is_finite())
+        .collect();
+    let speed = speeds.iter().sum::<f64>() / speeds.len() as f64;
+    let (lo, hi) = SLIDE_ANGLES;
+    vec![
+        Metric::info(
+            "water_slide",
+            &format!(
+                "k_w: the water 0.5–2.5 dx outside the cap slides past it at k_w U sin θ relative to the cap ({lo}°–{hi}° from the top, mean over {} snapshots); the cap law assumes potential flow, k_w = 2",
+                with.len()
+            ),
+            k_w,
+            "",
+        ),
+        Metric::info(
+            "oil_slide",
+            &format!(
+                "k_o: the oil 0.5–2.5 dx inside the cap moves along it at k_o U sin θ; the cap law assumes the inside at rest, k_o = 0 ({} snapshots)",
+                with.len()
+            ),
+            k_o,
+            "",
+        ),
+        Metric::info(
+            "cap_bernoulli_speed",
+            &format!(
+                "the speed at which Bernoulli's balance at the nose, (ρw − ρo) g R_c = (ρw k_w² − ρo k_o²) U², holds with each snapshot's R_c and slides (mean over {}); against the top's {} m/s",
+                speeds.len(),
+                fmt_num(rise_speed)
+            ),
+            speed,
+            "m/s",
+        ),
+    ]
 }
 
 fn run(ctx: &Context) -> anyhow::Result<Outcome> {
@@ -336,14 +499,20 @@ fn run(ctx: &Context) -> anyhow::Result<Outcome> {
     let p = Plume::from_case(&run.case)?;
     let dx = run.case.spec.resolution.dx;
     let e = evaluate(&run.diagnostics, &p, dx).with_context(|| diagnostics_of(&run))?;
-    let radii = crate::non_empty(
-        cap_radii(&run, &p, dx)?,
+    let samples = crate::non_empty(
+        cap_samples(&run, &p, dx, e.rise_speed)?,
         "snapshots with a fitted cap in the steady window",
     )?;
+    let radii: Vec<(f64, f64)> = samples.iter().map(|s| (s.t, s.cap.r)).collect();
     let r_c = radii.iter().map(|q| q.1).sum::<f64>() / radii.len() as f64;
-    let metrics = metrics(&e, &p, r_c);
+    let mut metrics = metrics(&e, &p, r_c);
+    metrics.extend(slide_metrics(&samples, &p, e.rise_speed));
+    let slides: Vec<(f64, f64, f64)> = samples
+        .iter()
+        .filter_map(|s| s.slide.map(|(kw, ko)| (s.t, kw, ko)))
+        .collect();
     let t_w = p.window_end();
-    let notes = vec![
+    let mut notes = vec![
         format!(
             "Oil circle R = {} m at ({}, {}) in water up to y = {} m; ρw = {}, ρo = {} kg/m³, g = {} m/s², dx = {dx} m. Law: Z_s = {} m, rise speed {} m/s; the comparison window ends at t = {} s ({}).",
             p.r, p.cx, p.cy, p.surface, p.rho_w, p.rho_o, p.g,
@@ -377,6 +546,10 @@ fn run(ctx: &Context) -> anyhow::Result<Outcome> {
             fmt_num(e.rise_speed)
         ),
     ];
+    notes.push(format!(
+        "Why the cap can rise faster than ½√(g′ R_c): the law is Bernoulli's balance at the nose with the water in potential flow past a circle (sliding along it at 2 U sin θ) and the inside at rest. With the slides the run has (`water_slide`, `oil_slide`: the fluid {}–{}° from the top, 0.5–2.5 dx from the fitted circle, relative to the rising top) the same balance gives `cap_bernoulli_speed`; when it matches the top's speed, the cap obeys Bernoulli with the flow it has and the difference from the law is that flow (a slower slide of the water, the oil moving inside), not a buoyancy or pressure error.",
+        SLIDE_ANGLES.0, SLIDE_ANGLES.1
+    ));
     let law: Vec<(f64, f64)> = vec![(0.0, p.law(0.0)), (t_w, p.law(t_w))];
     let band = SYMMETRY * p.r;
     let t_last = e.xc.last().map_or(p.end, |q| q.0);
@@ -409,6 +582,28 @@ fn run(ctx: &Context) -> anyhow::Result<Outcome> {
                 series: vec![
                     Series::markers("fitted to the top of the oil", radii.clone()),
                     Series::line("initial radius R", vec![(STEADY.0, p.r), (STEADY.1, p.r)]),
+                ],
+            },
+        ),
+        (
+            "cap_slide".into(),
+            PlotSpec {
+                title: format!("Rising oil plume: slide along the cap (dx = {dx} m)"),
+                x_label: "t (s)".into(),
+                y_label: "k (slide = k U sin θ relative to the cap)".into(),
+                series: vec![
+                    Series::markers(
+                        "water outside, k_w",
+                        slides.iter().map(|q| (q.0, q.1)).collect(),
+                    ),
+                    Series::markers(
+                        "oil inside, k_o",
+                        slides.iter().map(|q| (q.0, q.2)).collect(),
+                    ),
+                    Series::line(
+                        "potential flow, k_w = 2",
+                        vec![(STEADY.0, 2.0), (STEADY.1, 2.0)],
+                    ),
                 ],
             },
         ),
@@ -548,6 +743,58 @@ mod tests {
         // A flat top is not a cap.
         let flat: Vec<[f64; 2]> = (0..40).map(|i| [i as f64 * 0.1, 2.0]).collect();
         assert!(cap_radius(&flat, 0.1, 0.75).is_none_or(|r| r > 100.0));
+    }
+
+    #[test]
+    fn the_bernoulli_speed_of_potential_flow_past_a_still_inside_is_the_cap_law() {
+        assert!((P.bernoulli_speed(1.6, 2.0, 0.0) / P.cap_speed(1.6) - 1.0).abs() < 1e-12);
+        // A slower slide of the water, or oil moving inside, asks for a faster cap.
+        assert!(P.bernoulli_speed(1.6, 1.5, 0.0) > 1.3 * P.cap_speed(1.6));
+        assert!(P.bernoulli_speed(1.6, 2.0, 1.0) > P.cap_speed(1.6));
+        assert!(P.bernoulli_speed(1.6, 0.5, 2.0).is_nan());
+    }
+
+    /// Water and oil on a lattice of spacing `dx` around a cap of radius 1.5 m centred at
+    /// (5, 3) rising at `u`, the water sliding along it at `kw` u sin θ and the oil inside at
+    /// `ko` u sin θ (relative to the cap), plus a radial velocity that the slide must ignore.
+    fn sliding(u: f64, kw: f64, ko: f64, dx: f64) -> (Vec<[f64; 2]>, Vec<[f64; 2]>, Vec<bool>) {
+        let (mut pos, mut vel, mut oil) = (Vec::new(), Vec::new(), Vec::new());
+        for i in -30..=30 {
+            for j in -30..=30 {
+                let (x, y) = ((i as f64 + 0.5) * dx, (j as f64 + 0.5) * dx);
+                let (d, th) = (x.hypot(y), x.atan2(y));
+                let inside = d < 1.5;
+                let k = if inside { ko } else { kw };
+                let (tx, ty) = (th.signum() * th.cos(), -th.abs().sin());
+                let (nx, ny) = (x / d, y / d);
+                let slide = k * u * th.abs().sin();
+                pos.push([5.0 + x, 3.0 + y]);
+                vel.push([slide * tx + 0.3 * nx, u + slide * ty + 0.3 * ny]);
+                oil.push(inside);
+            }
+        }
+        (pos, vel, oil)
+    }
+
+    #[test]
+    fn the_slides_along_the_cap_are_measured() {
+        let cap = Circle {
+            x: 5.0,
+            y: 3.0,
+            r: 1.5,
+        };
+        let (pos, vel, oil) = sliding(1.2, 1.6, 0.4, 0.1);
+        let (kw, ko) = interface_slide(&pos, &vel, &oil, cap, 1.2, 0.1).unwrap();
+        assert!(
+            (kw - 1.6).abs() < 1e-9 && (ko - 0.4).abs() < 1e-9,
+            "{kw} {ko}"
+        );
+        // Measured against the wrong cap speed, the fluid's own rise reads as a slide.
+        let (kw, _) = interface_slide(&pos, &vel, &oil, cap, 1.0, 0.1).unwrap();
+        assert!((kw - 1.6).abs() > 0.05, "{kw}");
+        // No oil near the cap: not measured.
+        let none = vec![false; oil.len()];
+        assert!(interface_slide(&pos, &vel, &none, cap, 1.2, 0.1).is_none());
     }
 
     #[test]
