@@ -621,6 +621,8 @@ fn expand(spec: &StudySpec, study_dir: &Path) -> Vec<Expanded> {
 /// The overrides the study folder `dir` was planned with (its `plan.json`); none for a
 /// folder without a plan.
 pub fn planned_overrides(dir: &Path) -> Vec<String> {
+    // Read as JSON rather than with `read_plan`, so that a plan written by another version
+    // (whose study spec no longer parses) still gives its overrides.
     std::fs::read_to_string(dir.join(PLAN_FILE))
         .ok()
         .and_then(|text| serde_json::from_str::<serde_json::Value>(&text).ok())

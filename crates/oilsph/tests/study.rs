@@ -28,17 +28,22 @@ fn run(args: &[&str]) -> std::process::Output {
     oilsph().args(args).output().expect("oilsph runs")
 }
 
-/// `oilsph study run FILE --out OUT` with more arguments.
-fn study_run(file: &Path, out: &Path, more: &[&str]) -> std::process::Output {
+/// `oilsph study COMMAND FILE --out OUT` with more arguments.
+fn study_cmd(command: &str, file: &Path, out: &Path, more: &[&str]) -> std::process::Output {
     let mut args = vec![
         "study",
-        "run",
+        command,
         file.to_str().unwrap(),
         "--out",
         out.to_str().unwrap(),
     ];
     args.extend(more);
     run(&args)
+}
+
+/// `oilsph study run FILE --out OUT` with more arguments.
+fn study_run(file: &Path, out: &Path, more: &[&str]) -> std::process::Output {
+    study_cmd("run", file, out, more)
 }
 
 /// The `passed` column of a `summary.csv`, by variant.
@@ -328,16 +333,9 @@ fn overrides_on_the_command_line_apply_to_every_variant_last() {
     // Reported again without them, the folder keeps the overrides it was planned with,
     // and says so.
     let report_again = |extra: &[&str]| {
-        let mut args = vec![
-            "study",
-            "report",
-            file.to_str().unwrap(),
-            "--out",
-            out.to_str().unwrap(),
-            "--no-pictures",
-        ];
-        args.extend_from_slice(extra);
-        let r = run(&args);
+        let mut more = vec!["--no-pictures"];
+        more.extend_from_slice(extra);
+        let r = study_cmd("report", &file, &out, &more);
         assert!(r.status.success(), "{}", String::from_utf8_lossy(&r.stderr));
         r
     };

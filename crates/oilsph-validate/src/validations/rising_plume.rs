@@ -61,6 +61,9 @@ pub const CAP_TOLERANCE: f64 = 0.10;
 pub const CAP_DEPTH: f64 = 0.5;
 /// The angles from the top (degrees) over which [`interface_slide`] measures the slide.
 pub const SLIDE_ANGLES: (f64, f64) = (10.0, 45.0);
+/// The band of distances from the fitted circle, in dx, outside it (water) and inside it
+/// (oil), over which [`interface_slide`] measures the slide.
+pub const SLIDE_GAP: (f64, f64) = (0.5, 2.5);
 
 /// The plume set-up, from the case.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -269,7 +272,7 @@ pub fn cap_circle(pos: &[[f64; 2]], dx: f64, depth: f64) -> Option<Circle> {
 /// How fast the water and the oil slide along the cap: k_w and k_o such that the fluid
 /// next to the interface moves along it at k U sin θ relative to the cap (θ from the top,
 /// U the cap's rise speed), the least-squares fit over the particles at 10°–45° from the
-/// top and between 0.5 and 2.5 dx outside the fitted circle (water, `k_w`) or inside it
+/// top and [`SLIDE_GAP`] dx (0.5–2.5) outside the fitted circle (water, `k_w`) or inside it
 /// (oil, `k_o`). Potential flow past a circle with the inside at rest, the flow of the
 /// cap-bubble law, has k_w = 2 (1 + R²/r² at radius r) and k_o = 0. `None` when a side has
 /// no particle or U is not positive.
@@ -295,7 +298,7 @@ pub fn interface_slide(
             continue;
         }
         let gap = if is_oil { cap.r - d } else { d - cap.r };
-        if !(0.5 * dx..=2.5 * dx).contains(&gap) {
+        if !(SLIDE_GAP.0 * dx..=SLIDE_GAP.1 * dx).contains(&gap) {
             continue;
         }
         // Along the cap, away from the top: (±cos θ, −sin |θ|) on the side of x.
@@ -462,11 +465,12 @@ fn slide_metrics(samples: &[CapSample], p: &Plume, rise_speed: f64) -> Vec<Metri
         .collect();
     let speed = speeds.iter().sum::<f64>() / speeds.len() as f64;
     let (lo, hi) = SLIDE_ANGLES;
+    let (g0, g1) = SLIDE_GAP;
     vec![
         Metric::info(
             "water_slide",
             &format!(
-                "k_w: the water 0.5–2.5 dx outside the cap slides past it at k_w U sin θ relative to the cap ({lo}°–{hi}° from the top, mean over {} snapshots); the cap law assumes potential flow, k_w = 2",
+                "k_w: the water {g0}–{g1} dx outside the cap slides past it at k_w U sin θ relative to the cap ({lo}°–{hi}° from the top, mean over {} snapshots); the cap law assumes potential flow, k_w = 2",
                 with.len()
             ),
             k_w,
@@ -475,7 +479,7 @@ fn slide_metrics(samples: &[CapSample], p: &Plume, rise_speed: f64) -> Vec<Metri
         Metric::info(
             "oil_slide",
             &format!(
-                "k_o: the oil 0.5–2.5 dx inside the cap moves along it at k_o U sin θ; the cap law assumes the inside at rest, k_o = 0 ({} snapshots)",
+                "k_o: the oil {g0}–{g1} dx inside the cap moves along it at k_o U sin θ; the cap law assumes the inside at rest, k_o = 0 ({} snapshots)",
                 with.len()
             ),
             k_o,
@@ -547,8 +551,8 @@ fn run(ctx: &Context) -> anyhow::Result<Outcome> {
         ),
     ];
     notes.push(format!(
-        "Why the cap can rise faster than ½√(g′ R_c): the law is Bernoulli's balance at the nose with the water in potential flow past a circle (sliding along it at 2 U sin θ) and the inside at rest. With the slides the run has (`water_slide`, `oil_slide`: the fluid {}–{}° from the top, 0.5–2.5 dx from the fitted circle, relative to the rising top) the same balance gives `cap_bernoulli_speed`; when it matches the top's speed, the cap obeys Bernoulli with the flow it has and the difference from the law is that flow (a slower slide of the water, the oil moving inside), not a buoyancy or pressure error.",
-        SLIDE_ANGLES.0, SLIDE_ANGLES.1
+        "Why the cap can rise faster than ½√(g′ R_c): the law is Bernoulli's balance at the nose with the water in potential flow past a circle (sliding along it at 2 U sin θ) and the inside at rest. With the slides the run has (`water_slide`, `oil_slide`: the fluid {}–{}° from the top, {}–{} dx from the fitted circle, relative to the rising top) the same balance gives `cap_bernoulli_speed`; when it matches the top's speed, the cap obeys Bernoulli with the flow it has and the difference from the law is that flow (a slower slide of the water, the oil moving inside), not a buoyancy or pressure error.",
+        SLIDE_ANGLES.0, SLIDE_ANGLES.1, SLIDE_GAP.0, SLIDE_GAP.1
     ));
     let law: Vec<(f64, f64)> = vec![(0.0, p.law(0.0)), (t_w, p.law(t_w))];
     let band = SYMMETRY * p.r;
