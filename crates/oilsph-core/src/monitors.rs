@@ -19,14 +19,21 @@
 //!   particles' mass lies. NaN when P has no particle at the surface.
 //! - **mode** (a box [x_a, x_b] × [y_a, y_b] and a wavelength λ, x_b − x_a = N λ): the
 //!   wavelength-λ Fourier component of P's layer thickness inside the box,
-//!   S = Σ_{r_i ∈ box} V_i e^{i k (x_i − x_a)}, k = 2π/λ, V_i = m_i/ρ_i, written as the
+//!   S = Σ_i f_i V_i e^{i k (x_i − x_a)} over x_a ≤ x_i < x_b, k = 2π/λ, V_i = m_i/ρ_i,
+//!   f_i the share of the particle's slab inside [y_a, y_b] (below), written as the
 //!   amplitude a = 2|S|/(x_b − x_a) (m, column `name_P_amplitude`) and the phase
 //!   φ = arg S (rad, `name_P_phase`): a layer of thickness d0 + a cos(k(x − x_a) − φ)
 //!   gives exactly a and φ. An interface η(x) = y0 + a cos kx crossing the box is such a
 //!   layer (P below it: thickness η − y_a; above it: y_b − η, phase shifted by π), so a
 //!   is the interface wave's amplitude whatever the wave does elsewhere (the free surface
 //!   left out of the box). The lattice's own rows contribute nothing when the box holds a
-//!   whole number of wavelengths.
+//!   whole number of wavelengths. Each particle counts as a slab dx high (its volume
+//!   spread over [y_i − dx/2, y_i + dx/2]), so a layer that moves across the box's lower
+//!   or upper edge is counted as it moves: counted by its centre, a particle would enter
+//!   only when its centre crosses, and a displacement of less than dx/2 at the edge
+//!   (that of the fluid below a growing interface wave, e^{−k d} of the interface's at a
+//!   distance d) would be missed, the amplitude's growth short by that share (28% for
+//!   d = 0.2 m, k = 2π m⁻¹) until a whole row crosses.
 //!
 //! Sums run sequentially in storage order, so the values do not depend on the thread count.
 
@@ -491,7 +498,7 @@ pub fn evaluate(
                     wavelength,
                     ..
                 } => {
-                    let (a, phi) = mode(p, of_phase, *min, *max, *wavelength);
+                    let (a, phi) = mode(p, of_phase, *min, *max, *wavelength, dx);
                     out.push(a);
                     out.push(phi);
                 }
@@ -502,20 +509,24 @@ pub fn evaluate(
 }
 
 /// The amplitude (m) and phase (rad) of the wavelength-`lambda` part of the thickness of
-/// the particles `of` inside the box [`min`, `max`] (see the module's documentation).
+/// the particles `of` inside the box [`min`, `max`] (see the module's documentation),
+/// each particle spread over `dx` in y.
 fn mode(
     p: &Particles,
     of: impl Iterator<Item = usize>,
     min: Vector,
     max: Vector,
     lambda: Real,
+    dx: Real,
 ) -> (Real, Real) {
     let k = 2.0 * std::f64::consts::PI / lambda;
     let (mut re, mut im) = (0.0, 0.0);
     for i in of {
         let r = p.pos[i];
-        if r.x >= min.x && r.x < max.x && r.y >= min.y && r.y < max.y {
-            let v = p.mass[i] / p.rho[i];
+        // The share of the particle's height [y − dx/2, y + dx/2] inside [y_a, y_b].
+        let inside = ((r.y + 0.5 * dx).min(max.y) - (r.y - 0.5 * dx).max(min.y)) / dx;
+        if r.x >= min.x && r.x < max.x && inside > 0.0 {
+            let v = p.mass[i] / p.rho[i] * inside.min(1.0);
             let (s, c) = (k * (r.x - min.x)).sin_cos();
             re += v * c;
             im += v * s;
@@ -789,5 +800,57 @@ mod tests {
         );
         let flat = evaluate(&[m], &[Frame::STILL], &layer(0.0), DX, 2);
         assert!(flat[0] < 1e-12, "flat: {}", flat[0]);
+    }
+
+    /// Oil below water on a lattice of spacing dx, the interface 0.5 + a cos kx, every
+    /// particle then moved up by ε cos kx with ε = dx/5 (the whole layer rises where the
+    /// wave does): the oil in the box [0.3, 0.7] gains ε cos kx of thickness through the
+    /// box's lower edge although no particle's centre crosses it, and the amplitude grows
+    /// by ε. Counted by centre, it would not move.
+    #[test]
+    fn a_mode_monitor_counts_a_layer_moving_across_the_box_edge() {
+        let (dx, a, lambda) = (0.01, 0.02, 1.0);
+        let k = 2.0 * std::f64::consts::PI / lambda;
+        let lattice = |eps: Real| {
+            let mut p = Particles::default();
+            for i in 0..100 {
+                let x = (i as Real + 0.5) * dx;
+                for j in 0..100 {
+                    let y = (j as Real + 0.5) * dx;
+                    let oil = y < 0.5 + a * (k * x).cos();
+                    p.push(NewParticle {
+                        pos: Vector::new(x, y + eps * (k * x).cos()),
+                        vel: Vector::ZERO,
+                        rho: 1000.0,
+                        mass: 1000.0 * dx * dx,
+                        phase: u8::from(oil),
+                        kind: Kind::Fluid,
+                        body: NO_BODY,
+                    });
+                }
+            }
+            p
+        };
+        let m = Monitor::Mode {
+            name: "wave".into(),
+            min: Vector::new(0.0, 0.3),
+            max: Vector::new(1.0, 0.7),
+            wavelength: lambda,
+            phases: vec![1],
+        };
+        let still = evaluate(
+            std::slice::from_ref(&m),
+            &[Frame::STILL],
+            &lattice(0.0),
+            dx,
+            2,
+        );
+        let eps = 0.2 * dx;
+        let moved = evaluate(&[m], &[Frame::STILL], &lattice(eps), dx, 2);
+        let grown = moved[0] - still[0];
+        assert!(
+            (grown - eps).abs() < 0.02 * eps,
+            "grown by {grown} for ε = {eps}"
+        );
     }
 }
