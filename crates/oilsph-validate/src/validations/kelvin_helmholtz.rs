@@ -407,7 +407,7 @@ fn run(ctx: &Context) -> anyhow::Result<Outcome> {
         ],
     };
     let notes = vec![format!(
-        "Oil {} kg/m³ at {} m/s over water {} kg/m³ at {} m/s, depths {} and {} m (from the particles), σ = {} N/m, g = {} m/s², k = {} 1/m: threshold ΔU_c = {} m/s. The amplitude is the wave's part of the oil layer's thickness inside the monitor's box (`{column}` in `monitors.csv`). Past about {LINEAR} a₀ the interface's short waves (which grow faster, n ∝ k, without surface tension) roll up and mix the interface at the particle scale; only the linear stage is compared. The fitted rate is not converged: with σ = 0 the problem is ill-posed, and at α = 0.02 the same fit gives −24%, −9% and +19% at dx 0.02, 0.01 and 0.005 m (`docs/validation.md`, `kelvin_helmholtz`).",
+        "Oil {} kg/m³ at {} m/s over water {} kg/m³ at {} m/s, depths {} and {} m (from the particles), σ = {} N/m, g = {} m/s², k = {} 1/m: threshold ΔU_c = {} m/s. The amplitude is the wave's part of the oil layer's thickness inside the monitor's box (`{column}` in `monitors.csv`). Past about {LINEAR} a₀ the interface's short waves (which grow faster, n ∝ k, without surface tension) roll up and mix the interface at the particle scale; only the linear stage is compared. The fitted rate is not converged: with σ = 0 the problem is ill-posed, and at α = 0.02 the same fit gives −5%, +17% and +29% at dx 0.02, 0.01 and 0.005 m, the particle-scale waves growing inside the window; with surface tension that keeps the short waves stable the start follows theory and the wave then falls behind, as the Rayleigh–Taylor interface does (`docs/validation.md`, `kelvin_helmholtz`).",
         fmt_num(s.rho1),
         fmt_num(s.u1),
         fmt_num(s.rho2),
