@@ -234,6 +234,19 @@ pub enum SmoothingRule {
     Paper,
 }
 
+/// How the fluid regions are filled with particles.
+#[derive(Clone, Copy, Debug, Default, Serialize, Deserialize, PartialEq, Eq)]
+#[serde(rename_all = "snake_case")]
+pub enum Lattice {
+    /// The square lattice (i + ½, j + ½) Δx.
+    #[default]
+    Square,
+    /// Every other row shifted by Δx/2 along x, (i + ½ + (j mod 2)/2, j + ½) Δx: each
+    /// particle sits over the gap between two of the row below (a brick pattern, the same
+    /// Δx² per particle, whole rows still fit a periodic length of whole Δx).
+    Staggered,
+}
+
 /// Particle spacing and smoothing length.
 #[derive(Clone, Debug, Serialize, Deserialize, PartialEq)]
 #[serde(deny_unknown_fields)]
@@ -246,6 +259,9 @@ pub struct ResolutionSpec {
     /// Smoothing length rule; the default when `h_factor` is absent.
     #[serde(default)]
     pub smoothing: Option<SmoothingRule>,
+    /// How the fluid regions are filled.
+    #[serde(default)]
+    pub lattice: Lattice,
 }
 
 /// One fluid.

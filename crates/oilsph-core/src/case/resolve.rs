@@ -8,7 +8,9 @@
 //! One function per section of the case file; [`Case::resolve`] calls them in order.
 
 use super::bodies::{BodyShapeKind, BodySpec, MotionKind, MotionSpec};
-use super::{defaults, CaseSpec, RegionSpec, ShapeKind, SmoothingRule, WallSide, WallSlip};
+use super::{
+    defaults, CaseSpec, Lattice, RegionSpec, ShapeKind, SmoothingRule, WallSide, WallSlip,
+};
 use crate::bodies::{Motion, Path, Prescribed};
 use crate::eos::Tait;
 use crate::flume::{DampingZone, Gauges};
@@ -217,6 +219,8 @@ pub struct Case {
     pub h: Real,
     /// Kernel.
     pub kernel: KernelKind,
+    /// How the fluid regions are filled.
+    pub lattice: Lattice,
     /// Lower corner of the domain (m).
     pub domain_min: Vector,
     /// Upper corner of the domain (m).
@@ -288,6 +292,7 @@ impl Case {
             dx,
             h,
             kernel: spec.kernel,
+            lattice: spec.resolution.lattice,
             domain_min,
             domain_max,
             period_x,
@@ -340,6 +345,12 @@ impl Case {
                 sh.near,
                 sh.max_fraction
             ));
+        }
+        if case.lattice == Lattice::Staggered {
+            summary.push(
+                "lattice: staggered (every other row of fluid particles shifted by dx/2 along x)"
+                    .to_string(),
+            );
         }
         if let Some(l) = period_x {
             summary.push(format!(

@@ -2,7 +2,8 @@
 //! removal of the fluid next to walls and inside bodies, the boundary particles of walls
 //! and solid bodies, the body table, and the hydrostatic start.
 //!
-//! Fluid particles sit on the lattice (i + ½, j + ½) Δx anchored at the origin, so regions
+//! Fluid particles sit on the lattice (i + ½, j + ½) Δx anchored at the origin (with
+//! `resolution.lattice = "staggered"`, every odd row j shifted by Δx/2 along x), so regions
 //! of different phases tile without gaps or overlaps; a point belongs to the last region
 //! that contains it. Wall particles lie on lines offset from the wall polyline by
 //! (k + ½) Δx, k = 0 … layers − 1, on the side away from the fluid, so that the wall
@@ -17,7 +18,7 @@ pub mod hydrostatic;
 
 use crate::bodies::{Bodies, Body, BodyKind, BodyState, Load, Motion, ThinPlate};
 use crate::case::resolve::{Case, SolidBody, Wall};
-use crate::case::WallSide;
+use crate::case::{Lattice, WallSide};
 use crate::geometry::{distance_to_segment, left_normal, segments, Solid};
 use crate::math::{cell_volume, Real, Vector, DIM};
 use crate::particles::{Kind, NewParticle, Particles, NO_BODY};
@@ -99,8 +100,13 @@ fn fill_lattice(case: &Case, capacity: usize) -> Result<Vec<(Vector, usize)>, Ca
     let mut pts = Vec::with_capacity(capacity);
     let mut count = vec![0usize; case.regions.len()];
     for iy in imin[1]..imax[1] {
+        // The staggered lattice shifts every other row by dx/2 along x.
+        let shift = match case.lattice {
+            Lattice::Square => 0.0,
+            Lattice::Staggered => 0.5 * iy.rem_euclid(2) as Real,
+        };
         for ix in imin[0]..imax[0] {
-            let p = Vector::new((ix as Real + 0.5) * dx, (iy as Real + 0.5) * dx);
+            let p = Vector::new((ix as Real + 0.5 + shift) * dx, (iy as Real + 0.5) * dx);
             // The last region containing the point wins; a region released later counts
             // for the release, and its points hold the last region around them that is
             // there from the start.
