@@ -8,7 +8,8 @@
 //! lattice they keep 0.80 of theory's displacement; filled on the square lattice the same
 //! case keeps 0.68 (the interface held back, docs/validation.md, "Interface instability
 //! growth"), and a missing buoyancy (no growth) or a wrong sign of the pressure term fails
-//! by far.
+//! by far. (The staggered lattice is not at rest by itself, its rows rearrange; the test
+//! holds the interface's growth on it, not a claim that it is the cure.)
 
 mod common;
 use oilsph_core::particles::Kind;

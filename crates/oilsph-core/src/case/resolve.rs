@@ -351,6 +351,12 @@ impl Case {
                 "lattice: staggered (every other row of fluid particles shifted by dx/2 along x)"
                     .to_string(),
             );
+            warnings.push(
+                "resolution.lattice = \"staggered\" is not at rest by itself: the rows rearrange \
+                 (an oil layer at rest stirs at 0.012 m/s and mixes, docs/validation.md); \
+                 use it to study interface growth, not for a case that must start still"
+                    .to_string(),
+            );
         }
         if let Some(l) = period_x {
             summary.push(format!(
