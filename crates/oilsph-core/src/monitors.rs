@@ -754,6 +754,30 @@ mod tests {
         assert!((v[3] - (399.0 - 104.0) / 399.0).abs() < 1e-12, "{}", v[3]);
     }
 
+    /// A still fluid particle at `pos` of density 1000 kg/m³.
+    fn still_particle(pos: Vector, mass: Real, phase: u8) -> NewParticle {
+        NewParticle {
+            pos,
+            vel: Vector::ZERO,
+            rho: 1000.0,
+            mass,
+            phase,
+            kind: Kind::Fluid,
+            body: NO_BODY,
+        }
+    }
+
+    /// The mode monitor of phase 1 over the box [0, 0.3] to [1, 0.7].
+    fn wave_box(wavelength: Real) -> Monitor {
+        Monitor::Mode {
+            name: "wave".into(),
+            min: Vector::new(0.0, 0.3),
+            max: Vector::new(1.0, 0.7),
+            wavelength,
+            phases: vec![1],
+        }
+    }
+
     /// A layer of oil whose lower interface is y = 0.5 + a cos(k x − φ) (water below it), in
     /// thin columns: the mode monitor returns a and the phase of the thickness wave (the
     /// thickness is d0 − a cos(kx − φ), so φ + π), and zero for a flat interface.
@@ -769,26 +793,13 @@ mod tests {
                 let eta = 0.5 + amp * (k * x - phi).cos();
                 for j in 0..1000 {
                     let y = (j as Real + 0.5) * h;
-                    p.push(NewParticle {
-                        pos: Vector::new(x, y),
-                        vel: Vector::ZERO,
-                        rho: 1000.0,
-                        mass: 1000.0 * h / nx as Real,
-                        phase: u8::from(y > eta),
-                        kind: Kind::Fluid,
-                        body: NO_BODY,
-                    });
+                    let mass = 1000.0 * h / nx as Real;
+                    p.push(still_particle(Vector::new(x, y), mass, u8::from(y > eta)));
                 }
             }
             p
         };
-        let m = Monitor::Mode {
-            name: "wave".into(),
-            min: Vector::new(0.0, 0.3),
-            max: Vector::new(1.0, 0.7),
-            wavelength: lambda,
-            phases: vec![1],
-        };
+        let m = wave_box(lambda);
         let v = evaluate(std::slice::from_ref(&m), &[Frame::STILL], &layer(a), DX, 2);
         assert!((v[0] - a).abs() < 2e-3 * a, "amplitude {}", v[0]);
         let want = phi + std::f64::consts::PI;
@@ -818,26 +829,13 @@ mod tests {
                 for j in 0..100 {
                     let y = (j as Real + 0.5) * dx;
                     let oil = y < 0.5 + a * (k * x).cos();
-                    p.push(NewParticle {
-                        pos: Vector::new(x, y + eps * (k * x).cos()),
-                        vel: Vector::ZERO,
-                        rho: 1000.0,
-                        mass: 1000.0 * dx * dx,
-                        phase: u8::from(oil),
-                        kind: Kind::Fluid,
-                        body: NO_BODY,
-                    });
+                    let pos = Vector::new(x, y + eps * (k * x).cos());
+                    p.push(still_particle(pos, 1000.0 * dx * dx, u8::from(oil)));
                 }
             }
             p
         };
-        let m = Monitor::Mode {
-            name: "wave".into(),
-            min: Vector::new(0.0, 0.3),
-            max: Vector::new(1.0, 0.7),
-            wavelength: lambda,
-            phases: vec![1],
-        };
+        let m = wave_box(lambda);
         let still = evaluate(
             std::slice::from_ref(&m),
             &[Frame::STILL],
