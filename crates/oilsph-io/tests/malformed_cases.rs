@@ -1474,35 +1474,35 @@ cfl = 1.5
     },
 
     // ---- derived quantities that are not finite
-    issue_16_sound_speed_squares_to_infinity: Row {
+    sound_speed_squares_to_infinity: Row {
         text: VALID,
         overrides: &["phases.0.c0=1e200"],
         stage: Stage::Validate,
         expect: &["phases[0].c0", "not usable"],
     },
 
-    issue_16_density_makes_an_infinite_stiffness: Row {
+    density_makes_an_infinite_stiffness: Row {
         text: VALID,
         overrides: &["phases.0.rho0=1e308"],
         stage: Stage::Validate,
         expect: &["phases[0].c0", "not usable"],
     },
 
-    issue_16_fixed_step_too_small: Row {
+    fixed_step_too_small: Row {
         text: VALID,
         overrides: &["time.dt_fixed=1e-300"],
         stage: Stage::Validate,
         expect: &["time.dt_fixed", "steps to t = 0.1 s"],
     },
 
-    issue_16_case_name_escapes_the_output_folder: Row {
+    case_name_escapes_the_output_folder: Row {
         text: VALID,
         overrides: &["name=\"../elsewhere\""],
         stage: Stage::Validate,
         expect: &["name", "cannot name the output folder"],
     },
 
-    issue_16_case_name_empty: Row {
+    case_name_empty: Row {
         text: VALID,
         overrides: &["name=\"\""],
         stage: Stage::Validate,

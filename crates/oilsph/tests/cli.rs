@@ -302,7 +302,7 @@ fn bench_prints_particle_steps_per_second() {
 /// SIGTERM (what a cluster scheduler sends) stops a run with a checkpoint and exit 130; the
 /// resumed run then leaves the same snapshots and diagnostics as a run never interrupted.
 #[test]
-fn issue_16_sigterm_checkpoints_and_the_resumed_run_leaves_the_same_files() {
+fn sigterm_checkpoints_and_the_resumed_run_leaves_the_same_files() {
     let case = case_path("dam_break_2d");
     let case = case.to_str().unwrap();
     let full = scratch("sigterm_full");
@@ -372,7 +372,7 @@ fn issue_16_sigterm_checkpoints_and_the_resumed_run_leaves_the_same_files() {
 /// which clears that run's files (no stale snapshot is left beside the new ones) and
 /// nothing else.
 #[test]
-fn issue_16_a_used_output_folder_is_refused_unless_overwrite() {
+fn a_used_output_folder_is_refused_unless_overwrite() {
     let case = case_path("dam_break_2d");
     let case = case.to_str().unwrap();
     let dir = scratch("used_folder");
@@ -413,7 +413,7 @@ fn issue_16_a_used_output_folder_is_refused_unless_overwrite() {
 /// A folder locked by a live run is refused; a lock left by a process that is gone is
 /// taken over.
 #[test]
-fn issue_16_a_locked_output_folder_is_refused_and_a_stale_lock_taken_over() {
+fn a_locked_output_folder_is_refused_and_a_stale_lock_taken_over() {
     let case = case_path("dam_break_2d");
     let case = case.to_str().unwrap();
     let dir = scratch("locked_folder");
@@ -447,7 +447,7 @@ fn issue_16_a_locked_output_folder_is_refused_and_a_stale_lock_taken_over() {
 /// for more than the machine has. Each is now refused with exit 2, a message naming the key, and
 /// the fix, before any particle is built.
 #[test]
-fn issue_16_a_case_too_large_for_memory_is_refused_before_allocating() {
+fn a_case_too_large_for_memory_is_refused_before_allocating() {
     let case = case_path("dam_break_2d");
     let case = case.to_str().unwrap();
     // 8.9e7 particles, ~36 GB: more than any CI machine has free.
@@ -497,7 +497,7 @@ fn issue_16_a_case_too_large_for_memory_is_refused_before_allocating() {
 
 /// `check` prints the estimate, and a bad `OILSPH_MEMORY_LIMIT` is an input error.
 #[test]
-fn issue_16_check_prints_the_memory_estimate() {
+fn check_prints_the_memory_estimate() {
     let case = case_path("hydrostatic_tank");
     let case = case.to_str().unwrap();
     let o = oilsph()
@@ -525,7 +525,7 @@ fn issue_16_check_prints_the_memory_estimate() {
 /// Messages that once spoke the deserialiser's words: each says what was expected, in the
 /// case's words.
 #[test]
-fn issue_16_messages_say_what_was_expected_in_the_case_words() {
+fn messages_say_what_was_expected_in_the_case_words() {
     let case = case_path("dam_break_2d");
     let case = case.to_str().unwrap();
     let expect = |args: &[&str], want: &[&str]| {

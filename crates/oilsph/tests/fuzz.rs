@@ -153,7 +153,7 @@ fn children_max_rss() -> u64 {
 }
 
 #[test]
-fn issue_16_mutated_cases_never_panic_and_stay_under_the_memory_cap() {
+fn mutated_cases_never_panic_and_stay_under_the_memory_cap() {
     let cases = shipped();
     let dir = scratch("fuzz");
     let strategy = (

@@ -295,7 +295,7 @@ fn a_dynamic_beach_keeps_the_still_water_level_beside_an_adami_body() {
 /// kernel is cut. `oilsph validate still_water --quick` (dx = 0.05 m, 20 s, dynamic and
 /// Adami walls) must pass: the plain filter gives 0.89 ρ0 g at 20 s and fails it.
 #[test]
-fn issue_16_still_water_stays_hydrostatic_with_the_default_shepard_filter() {
+fn still_water_stays_hydrostatic_with_the_default_shepard_filter() {
     let dir = common::scratch("still_water_quick");
     let out = common::oilsph()
         .args(["validate", "still_water", "--quick", "--quiet", "--out"])
