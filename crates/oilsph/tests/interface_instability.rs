@@ -30,17 +30,10 @@ fn simulation(overrides: &[&str]) -> Simulation {
 
 /// The interface rows' displacement at `END` over linear theory's.
 fn growth_over_theory(mut sim: Simulation) -> f64 {
-    let (dx, k, n) = (0.02, 2.0 * PI, (0.1 / 1.9 * 9.81 * 2.0 * PI).sqrt());
-    let oil = 1u8;
-    // a₀: the wave's part of the oil's thickness in 0.3 < y < 0.7 on the lattice as filled
-    // (its rows quantise the 2 cm of the case's polygon).
-    let p = &sim.particles;
-    let a0 = 2.0
-        * (0..p.len())
-            .filter(|&i| p.kind[i] == Kind::Fluid && p.phase[i] == oil)
-            .filter(|&i| p.pos[i].y > 0.3 && p.pos[i].y < 0.7)
-            .map(|i| p.mass[i] / p.rho[i] * (k * p.pos[i].x).cos())
-            .sum::<f64>();
+    let (dx, k, n) = (sim.case.dx, 2.0 * PI, (0.1 / 1.9 * 9.81 * 2.0 * PI).sqrt());
+    // a₀: the case's `wave` monitor (the wave's part of the oil's thickness in
+    // 0.3 < y < 0.7) on the lattice as filled, whose rows quantise the polygon's 2 cm.
+    let a0 = sim.monitor_values()[0];
     assert!((a0 - 0.02).abs() < 0.004, "a₀ = {a0} m on the lattice");
     while sim.time() < END - 1e-9 {
         sim.step().expect("the interface stays stable");
